@@ -1,0 +1,57 @@
+# lvla: one entry point for a fresh machine. `make repro` and `make test` set up everything first.
+SHELL := /bin/bash
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# Overlay a profile onto params.yaml first, e.g. `make repro PROFILE=tiny` (rewrites params.yaml).
+PROFILE ?=
+
+export MLFLOW_DISABLE_TELEMETRY := true
+export PREFECT_SERVER_ANALYTICS_ENABLED := false
+export PREFECT_LOGGING_LEVEL := WARNING
+export PREFECT_HOME := $(CURDIR)/.prefect
+
+.PHONY: setup repro test lint bench mlflow-ui clean-venv
+
+setup: $(STAMP) .dvc/.configured
+
+# The venv is rebuilt when a requirement file changes. Order matters: the local CPU torch wheel
+# first (so nothing pulls a CUDA build), then the pinned stack, then rtamt without its antlr4 pin.
+$(STAMP): requirements.txt constraints.txt pyproject.toml
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet torch==2.13.0
+	$(BIN)/pip install --quiet -r requirements.txt -c constraints.txt
+	$(BIN)/pip install --quiet --no-deps rtamt==0.4.10
+	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, torch_geometric, lvla; assert not torch.version.cuda"
+	touch $@
+
+# DVC keeps every cache inside the project and sends no analytics.
+.dvc/.configured: $(STAMP)
+	test -d .dvc || $(BIN)/dvc init --quiet
+	$(BIN)/dvc config core.site_cache_dir .dvc/site-cache
+	$(BIN)/dvc config core.analytics false
+	touch $@
+
+repro: setup
+	$(if $(PROFILE),$(BIN)/lvla params apply profiles/$(PROFILE).yaml,)
+	$(BIN)/lvla params check
+	$(BIN)/dvc repro
+
+test: setup
+	$(BIN)/python -m pytest -q
+
+lint: setup
+	$(BIN)/ruff check src pipeline tests
+	$(BIN)/ruff format --check src pipeline tests
+
+bench: setup
+	$(BIN)/lvla bench stl
+
+mlflow-ui: setup
+	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db --host 127.0.0.1 --port 5000 --workers 1
+
+clean-venv:
+	rm -rf $(VENV)

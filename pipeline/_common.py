@@ -1,0 +1,42 @@
+"""Wiring shared by the stage entry points: params, tracker, one clear error per failure."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from lvla import config
+from lvla.artifacts import ArtifactError
+from lvla.stl.parser import STLSyntaxError
+from lvla.tracking import TrackingError, stage_tracker
+
+PARAMS_FILE = Path("params.yaml")
+# Errors whose message already says what is wrong and how to fix it: print it, exit 1, no traceback.
+EXPECTED_ERRORS = (config.ParamsError, ArtifactError, STLSyntaxError, TrackingError)
+
+
+def run_stage(stage: str, sections: tuple[str, ...], body: Callable[[config.Params, Any], str]) -> None:
+    """Load params, open the stage's MLflow run, call ``body(params, tracker)``, print its summary.
+
+    ``sections`` are the params sections the stage reads (its DVC ``params:``); they are
+    what the run records and hashes. ``body`` returns the one-line summary of the stage.
+    """
+    started = time.perf_counter()
+    try:
+        params = config.load(PARAMS_FILE)
+        everything = params.model_dump(mode="json")
+        logged = {name: everything[name] for name in sections}
+        tracking = params.tracking
+        opened = stage_tracker(
+            stage, logged, uri=tracking.uri, experiment=tracking.experiment, enabled=tracking.enabled
+        )
+        with opened as tracker:
+            summary = body(params, tracker)
+            tracker.log_metrics({"wall_time_s": time.perf_counter() - started})
+    except EXPECTED_ERRORS as err:
+        print(f"stage {stage} failed: {err}", file=sys.stderr)
+        raise SystemExit(1) from None
+    print(f"{stage}: {summary} ({time.perf_counter() - started:.1f} s)")

@@ -1,0 +1,46 @@
+"""Stage `formulas`: the candidate formula bank Φ and the evaluation formula sets."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from _common import run_stage
+
+from lvla import config
+from lvla.artifacts import write_parquet
+from lvla.stl.bank import BANK_SCHEMA, BankCounts, BankError, build_bank, split_counts, structures_of
+from lvla.stl.templates import SamplerRanges
+
+OUT = Path("artifacts/formulas/bank.parquet")
+
+
+def formulas(params: config.Params, tracker: Any) -> str:
+    cfg = params.formulas
+    ranges = SamplerRanges(
+        signals=params.stl.signals,
+        thresholds=cfg.thresholds,
+        max_horizon=cfg.max_horizon,
+        min_window=cfg.min_window,
+        decimals=cfg.threshold_decimals,
+    )
+    counts = BankCounts(**cfg.per_structure.model_dump())
+    try:
+        bank = build_bank(counts, cfg.held_out_structures, ranges, params.seed, cfg.max_attempts)
+    except BankError as err:
+        raise config.ParamsError(
+            f"{err}. Params: formulas.thresholds, formulas.threshold_decimals, formulas.max_horizon, "
+            "formulas.per_structure"
+        ) from None
+    write_parquet(bank, OUT, BANK_SCHEMA)
+    per_split = split_counts(bank)
+    held_out = structures_of(bank, "unseen_structure").tolist()
+    tracker.log_metrics({f"formulas_{k}": v for k, v in per_split.items()} | {"mean_horizon": bank.horizon.mean()})
+    tracker.set_tags({"held_out_structures": ",".join(map(str, held_out))})
+    tracker.log_artifact(OUT)
+    splits = ", ".join(f"{k} {v}" for k, v in per_split.items())
+    return f"{len(bank)} formulas ({splits}) over {bank.structure_id.nunique()} structures, held out {held_out}"
+
+
+if __name__ == "__main__":
+    run_stage("formulas", ("seed", "stl", "formulas"), formulas)

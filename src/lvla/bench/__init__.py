@@ -1,0 +1,1 @@
+"""Benchmarks behind `lvla bench <name>`: each prints its numbers and the target it checks."""

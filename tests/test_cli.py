@@ -1,0 +1,47 @@
+"""The lvla command: params check and apply."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import yaml
+
+from lvla import config
+from lvla.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_params_check_valid_and_overlay(capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert main(["params", "check"]) == 0
+    assert main(["params", "check", "profiles/tiny.yaml"]) == 0
+    assert "params.yaml + profiles/tiny.yaml: valid" in capsys.readouterr().out
+
+
+def test_params_check_reports_bad_file(tmp_path, capsys):
+    bad = tmp_path / "params.yaml"
+    bad.write_text("seed: 0\nformulas:\n  min_windw: 3\n")
+    assert main(["params", "check", str(bad), "--base", str(bad)]) == 2
+    assert "formulas.min_windw: unknown key (did you mean 'formulas.min_window'?)" in capsys.readouterr().err
+
+
+def test_params_apply_writes_the_merged_validated_file(tmp_path):
+    base = tmp_path / "params.yaml"
+    shutil.copy(ROOT / "params.yaml", base)
+    assert main(["params", "apply", str(ROOT / "profiles/tiny.yaml"), "--base", str(base)]) == 0
+    applied = config.load(base)
+    assert applied == config.load(ROOT / "params.yaml", ROOT / "profiles/tiny.yaml")
+    assert yaml.safe_load(base.read_text())["formulas"]["per_structure"]["train"] == 2
+
+
+def test_params_apply_refuses_an_invalid_profile(tmp_path, capsys):
+    base = tmp_path / "params.yaml"
+    shutil.copy(ROOT / "params.yaml", base)
+    before = base.read_text()
+    profile = tmp_path / "p.yaml"
+    profile.write_text("formulas:\n  min_window: 0\n")
+    assert main(["params", "apply", str(profile), "--base", str(base)]) == 2
+    assert base.read_text() == before
+    assert "formulas.min_window" in capsys.readouterr().err

@@ -1,0 +1,145 @@
+"""The params schema: every bad key named, profiles as overlays, no traceback on any input."""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from lvla import config
+
+ROOT = Path(__file__).resolve().parents[1]
+BASE = yaml.safe_load((ROOT / "params.yaml").read_text())
+
+
+def _leaves(data, prefix=()):
+    for key, value in data.items():
+        if isinstance(value, dict) and value:
+            yield from _leaves(value, (*prefix, key))
+        else:
+            yield (*prefix, key)
+
+
+def _set(data, path, value):
+    out = copy.deepcopy(data)
+    node = out
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return out
+
+
+def test_params_yaml_is_valid_and_complete():
+    params = config.load(ROOT / "params.yaml")
+    # every key the schema knows is written out, so DVC tracks each value that changes a result
+    assert set(_leaves(BASE)) == set(_leaves(params.model_dump(mode="json")))
+
+
+@pytest.mark.parametrize("profile", sorted((ROOT / "profiles").glob("*.yaml")), ids=lambda p: p.name)
+def test_profiles_are_valid_overlays(profile):
+    config.load(ROOT / "params.yaml", profile)
+
+
+@pytest.mark.parametrize("path", list(_leaves(BASE)), ids=".".join)
+def test_wrong_type_names_the_dotted_key(path):
+    with pytest.raises(config.ParamsError) as err:
+        config.validate(_set(BASE, path, {"not": "a valid value"}))
+    assert f"  {'.'.join(path)}" in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "message"),
+    [
+        (("seed",), -1, "seed: Input should be greater than or equal to 0"),
+        (("orchestration", "workers"), 0, "orchestration.workers: Input should be greater than or equal to 1"),
+        (("orchestration", "runner"), "mpi", "orchestration.runner: Input should be 'threads', 'processes' or 'dask'"),
+        (("orchestration", "dask_address"), "tcp://h:8786", "orchestration.dask_address: set, but runner is not"),
+        (("formulas", "held_out_structures"), 31, "formulas.held_out_structures: Input should be less than or equal"),
+        (("formulas", "per_structure", "unseen_parameter"), 0, "formulas.per_structure.unseen_parameter"),
+        (("formulas", "thresholds", "x"), [2.0, 1.0], "formulas.thresholds.x: the range must have lo < hi"),
+        (("formulas", "min_window"), 80, "formulas.min_window: 80 is too long for max_horizon"),
+        (("stl", "signals"), ["x", "x", "y"], "stl.signals: signal names must be distinct"),
+        (("stl", "signals"), ["x", "until"], "reserved word"),
+        (("monitor", "backend"), "fast", "monitor.backend: Input should be 'vectorized' or 'rtamt'"),
+    ],
+)
+def test_out_of_range_and_inconsistent_values(path, value, message):
+    data = _set(BASE, path, value)
+    if path == ("formulas", "min_window"):
+        data = _set(data, ("formulas", "max_horizon"), 100)
+    with pytest.raises(config.ParamsError) as err:
+        config.validate(data)
+    assert message in str(err.value)
+
+
+def test_thresholds_must_cover_the_vocabulary():
+    data = _set(BASE, ("stl", "signals"), ["x", "y", "z", "yaw"])
+    with pytest.raises(config.ParamsError, match=r"formulas.thresholds: .*missing \['yaw'\]"):
+        config.validate(data)
+
+
+@pytest.mark.parametrize(
+    ("path", "suggestion"),
+    [(("formulas", "per_structre"), "formulas.per_structure"), (("sed",), "seed"), (("monitor", "backnd"), "backend")],
+)
+def test_unknown_keys_are_named_with_a_suggestion(path, suggestion):
+    with pytest.raises(config.ParamsError) as err:
+        config.validate(_set(BASE, path, 1))
+    text = str(err.value)
+    assert f"{'.'.join(path)}: unknown key" in text and suggestion in text and "allowed here:" in text
+
+
+def test_all_problems_in_one_message():
+    data = _set(_set(BASE, ("seed",), "zero"), ("formulas", "min_window"), 0)
+    text = str(pytest.raises(config.ParamsError, config.validate, data).value)
+    assert "2 invalid value(s)" in text and "seed:" in text and "formulas.min_window:" in text
+
+
+def test_overlay_merges_deeply(tmp_path):
+    overlay = tmp_path / "p.yaml"
+    overlay.write_text("formulas:\n  per_structure:\n    train: 7\n")
+    params = config.load(ROOT / "params.yaml", overlay)
+    assert params.formulas.per_structure.train == 7
+    assert params.formulas.per_structure.unseen_structure == BASE["formulas"]["per_structure"]["unseen_structure"]
+
+
+def test_unreadable_files(tmp_path):
+    with pytest.raises(config.ParamsError, match="no such params file"):
+        config.load(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("formulas: [unclosed\n")
+    with pytest.raises(config.ParamsError, match="not valid YAML"):
+        config.load(bad)
+    unsafe = tmp_path / "unsafe.yaml"
+    unsafe.write_text("seed: !!python/object/apply:os.system ['true']\n")
+    with pytest.raises(config.ParamsError, match="not valid YAML"):
+        config.load(unsafe)
+
+
+yaml_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-5, 500) | st.floats(allow_nan=False) | st.text(max_size=8),
+    lambda c: st.lists(c, max_size=3) | st.dictionaries(st.text(max_size=6), c, max_size=3),
+    max_leaves=6,
+)
+
+
+@settings(max_examples=300)
+@given(st.lists(st.tuples(st.sampled_from(list(_leaves(BASE)) + [("extra",), ("formulas", "x")]), yaml_values)))
+def test_no_params_file_gives_a_traceback(edits):
+    data = BASE
+    for path, value in edits:
+        data = _set(data, path, value)
+    with contextlib.suppress(config.ParamsError):
+        config.validate(data)
+
+
+@settings(max_examples=100)
+@given(yaml_values)
+def test_any_top_level_document(document):
+    with contextlib.suppress(config.ParamsError):
+        config.validate(document)
