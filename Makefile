@@ -7,6 +7,8 @@ STAMP := $(VENV)/.installed
 # Overlay a profile onto params.yaml first, e.g. `make repro PROFILE=tiny` (rewrites params.yaml).
 PROFILE ?=
 
+# Stages run `python ...`: the project venv comes first on PATH.
+export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 export MLFLOW_DISABLE_TELEMETRY := true
 export PREFECT_SERVER_ANALYTICS_ENABLED := false
 export PREFECT_LOGGING_LEVEL := WARNING

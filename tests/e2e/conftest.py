@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -60,8 +61,11 @@ class Repo:
 
 
 @pytest.fixture
-def tiny_repo(tmp_path: Path) -> Repo:
-    """The repository copied to a temporary folder, git- and DVC-initialised, with the tiny profile applied."""
+def tiny_repo(tmp_path: Path) -> Iterator[Repo]:
+    """The repository copied to a temporary folder, git- and DVC-initialised, with the tiny profile applied.
+
+    A Prefect server a stage started for the copy is stopped afterwards, so none outlives the test.
+    """
     dest = tmp_path / "lvla"
     for rel in _project_files():
         target = dest / rel
@@ -70,4 +74,5 @@ def tiny_repo(tmp_path: Path) -> Repo:
     repo = Repo(dest)
     repo.run("git", "init", "-q")
     repo.run(str(VENV_BIN / "lvla"), "params", "apply", "profiles/tiny.yaml")
-    return repo
+    yield repo
+    repo.run(sys.executable, "-c", "from lvla.parallel import stop_server; stop_server()", check=False)

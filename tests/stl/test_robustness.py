@@ -144,3 +144,16 @@ def test_horizon_bounds_the_samples_needed(f):
     changed = traj.copy()
     changed[:, h + 1 :] += 100.0
     np.testing.assert_array_equal(robustness([f], traj), robustness([f], changed))
+
+
+@pytest.mark.rtamt
+def test_backends_agree():
+    from lvla.stl import robustness_backend
+
+    traj = _trajectories(3, 4, 50)
+    texts = ["eventually[0:20](x >= 0.5)", "(y <= 0.0) until[2:30] (z >= 0.2)"]
+    np.testing.assert_array_equal(
+        robustness_backend("vectorized")(texts, traj), robustness_backend("rtamt")(texts, traj)
+    )
+    with pytest.raises(ValueError, match="choose 'vectorized' or 'rtamt'"):
+        robustness_backend("fast")

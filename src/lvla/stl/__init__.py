@@ -29,5 +29,17 @@ __all__ = [
     "horizon",
     "parse",
     "robustness",
+    "robustness_backend",
     "to_text",
 ]
+
+
+def robustness_backend(name: str):  # noqa: ANN201 (a robustness function)
+    """The robustness function of a monitor backend: ``vectorized`` (default) or ``rtamt`` (the reference)."""
+    if name == "vectorized":
+        return robustness
+    if name == "rtamt":
+        from lvla.stl.rtamt_backend import robustness_rtamt
+
+        return robustness_rtamt
+    raise ValueError(f"unknown robustness backend {name!r}; choose 'vectorized' or 'rtamt'")
