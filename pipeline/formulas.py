@@ -9,24 +9,14 @@ from _common import run_stage
 
 from lvla import config
 from lvla.artifacts import write_parquet
-from lvla.stl.bank import BANK_SCHEMA, BankCounts, BankError, build_bank, split_counts, structures_of
-from lvla.stl.templates import SamplerRanges
+from lvla.stl.bank import BANK_SCHEMA, BankError, build_bank_for, split_counts, structures_of
 
 OUT = Path("artifacts/formulas/bank.parquet")
 
 
 def formulas(params: config.Params, tracker: Any) -> str:
-    cfg = params.formulas
-    ranges = SamplerRanges(
-        signals=params.stl.signals,
-        thresholds=cfg.thresholds,
-        max_horizon=cfg.max_horizon,
-        min_window=cfg.min_window,
-        decimals=cfg.threshold_decimals,
-    )
-    counts = BankCounts(**cfg.per_structure.model_dump())
     try:
-        bank = build_bank(counts, cfg.held_out_structures, ranges, params.seed, cfg.max_attempts)
+        bank = build_bank_for(params.formulas, params.stl.signals, params.seed)
     except BankError as err:
         raise config.ParamsError(
             f"{err}. Params: formulas.thresholds, formulas.threshold_decimals, formulas.max_horizon, "

@@ -36,15 +36,11 @@ def _params_apply(args: argparse.Namespace) -> int:
 
 def _bench_stl(args: argparse.Namespace) -> int:
     from lvla.bench.stl import TARGET_RATIO, report, run_stl_bench
-    from lvla.stl.bank import BankCounts, build_bank
-    from lvla.stl.templates import SamplerRanges
+    from lvla.stl.bank import build_bank_for
 
     params = config.load(args.params)
-    cfg = params.formulas
-    ranges = SamplerRanges(params.stl.signals, cfg.thresholds, cfg.max_horizon, cfg.min_window, cfg.threshold_decimals)
-    counts = BankCounts(**cfg.per_structure.model_dump())
-    bank = build_bank(counts, cfg.held_out_structures, ranges, params.seed, cfg.max_attempts)
-    workspace = [cfg.thresholds[s] for s in params.stl.signals]
+    bank = build_bank_for(params.formulas, params.stl.signals, params.seed)  # the bank the formulas stage writes
+    workspace = [params.formulas.thresholds[s] for s in params.stl.signals]
     result = run_stl_bench(
         list(bank.text), params.stl.signals, workspace, args.formulas, args.trajectories, args.steps, args.scale
     )

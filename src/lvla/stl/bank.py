@@ -87,6 +87,19 @@ def build_bank(
     return pa.Table.from_pylist(rows, schema=BANK_SCHEMA).to_pandas()
 
 
+def build_bank_for(section, signals: tuple[str, ...], seed: int) -> pd.DataFrame:  # noqa: ANN001
+    """:func:`build_bank` from a ``formulas`` params section (:class:`lvla.config.FormulasConfig`)."""
+    ranges = SamplerRanges(
+        signals=tuple(signals),
+        thresholds=dict(section.thresholds),
+        max_horizon=section.max_horizon,
+        min_window=section.min_window,
+        decimals=section.threshold_decimals,
+    )
+    counts = BankCounts(**section.per_structure.model_dump())
+    return build_bank(counts, section.held_out_structures, ranges, seed, section.max_attempts)
+
+
 def _draw_distinct(structure, ranges, rng, taken, max_attempts, split):  # noqa: ANN001, ANN202
     for _ in range(max_attempts):
         tree = sample_formula(structure, ranges, rng)
