@@ -51,6 +51,7 @@ lint: setup
 
 bench: setup
 	$(BIN)/lvla bench stl
+	$(BIN)/lvla bench crate
 
 mlflow-ui: setup
 	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db --host 127.0.0.1 --port 5000 --workers 1

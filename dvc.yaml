@@ -1,5 +1,6 @@
 # The pipeline: one stage per paper step. Each stage reads only artifacts and its own params
 # sections and writes only its own outs (see DESIGN.md). Run with the project venv active.
+# `orchestration` and `tracking` are in no stage's params: they change no result.
 stages:
   formulas:
     cmd: python pipeline/formulas.py
@@ -15,3 +16,57 @@ stages:
       - formulas
     outs:
       - artifacts/formulas/bank.parquet
+
+  scenes:
+    cmd: python pipeline/scenes.py
+    deps:
+      - pipeline/scenes.py
+      - pipeline/_common.py
+      - src/lvla/scenes
+      - src/lvla/seeds.py
+      - src/lvla/artifacts.py
+    params:
+      - seed
+      - scenes
+    outs:
+      - artifacts/scenes/envs.parquet
+      - artifacts/scenes/tasks.parquet
+      - artifacts/scenes/mjcf
+
+  crate:
+    cmd: python pipeline/crate.py
+    deps:
+      - pipeline/crate.py
+      - pipeline/_common.py
+      - artifacts/scenes/envs.parquet
+      - artifacts/scenes/tasks.parquet
+      - src/lvla/crate
+      - src/lvla/scenes/model.py
+      - src/lvla/scenes/tables.py
+      - src/lvla/seeds.py
+      - src/lvla/artifacts.py
+    params:
+      - seed
+      - rate_hz
+      - crate
+    outs:
+      - artifacts/crate/trajectories.parquet
+      - artifacts/crate/summary.json
+
+  monitor:
+    cmd: python pipeline/monitor.py
+    deps:
+      - pipeline/monitor.py
+      - pipeline/_common.py
+      - artifacts/crate/trajectories.parquet
+      - artifacts/formulas/bank.parquet
+      - src/lvla/monitor.py
+      - src/lvla/stl
+      - src/lvla/crate/tables.py
+      - src/lvla/artifacts.py
+    params:
+      - seed
+      - stl
+      - monitor
+    outs:
+      - artifacts/monitor/robustness.parquet

@@ -3,6 +3,7 @@
 # Units: metres, seconds; STL time bounds and horizons are steps at 10 Hz.
 
 seed: 0                      # global seed; every stage derives per-item seeds from (seed, stage, item id)
+rate_hz: 10                  # control and sample rate: trajectories and STL bounds are in its steps
 
 orchestration:               # how fan-out runs inside a stage; changes no result (in no stage's DVC params)
   runner: processes          # threads | processes | dask
@@ -32,5 +33,50 @@ formulas:                    # stage `formulas`: the candidate bank Φ and the e
     z: [0.2, 3.0]
   max_attempts: 50           # redraws per formula to keep every formula distinct
 
-monitor:
+scenes:                      # stage `scenes`: randomized warehouses and their six NL tasks
+  n_envs: 10
+  workspace: [10.0, 8.0, 3.2]   # room W x D x H (m)
+  n_shelves: [2, 4]          # inclusive ranges of assets per warehouse
+  n_crates: [3, 6]
+  n_pallets: [1, 3]
+  n_tables: [1, 2]
+  n_targets: [6, 10]         # targets per warehouse, the start pad included
+  start_half: [0.2, 0.2, 0.1]   # half-widths of the start region S (m)
+  target_half: [0.3, 0.3, 0.25] # half-widths of a target box, sized for a Mavic 2 Pro (m)
+  clearance: 0.32            # S and targets keep this from obstacles and walls (>= crate.margin)
+  grid_step: 0.25            # solvability-check resolution (m)
+  max_resamples: 100
+  min_gap: 0.9               # aisle between obstacles (m)
+  min_target_separation: 1.0 # between target centres (m)
+
+crate:                       # stage `crate`: CRATE certified demonstrations (paper values in profiles/paper.yaml)
+  margin: 0.32               # m: roadmap clearance (> clearance)
+  clearance: 0.27            # δ: corridor clearance from obstacles and walls (m)
+  grid_step: 0.4             # roadmap grid (m)
+  connect_radius: 0.7        # r_c (m)
+  n_routes: 3                # n_r alternative routes
+  route_penalty: 20.0        # β
+  growth_step: 0.25          # corridor growth per face and round (m)
+  max_box_extent: 4.0        # largest corridor box edge (m)
+  timings_per_route: 4       # distinct T per route: one OSQP factorization each
+  draws_per_timing: 3        # attractor + start draws per timing
+  sigma: 0.1                 # σ: attractor spread (box half-widths)
+  attractor_weight: 8.0      # λ
+  duration_range: [7.0, 15.0]   # [T_lo, T_hi] (s)
+  t_max: 30.0                # T_max (s)
+  degree: 5                  # d
+  v_max: 5.0                 # m/s per axis
+  a_max: 10.0                # m/s² per axis
+  dirichlet_kappa: null      # κ for w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
+  max_trajectories_per_task: 20
+  solver:
+    eps: 0.003               # OSQP tolerance of the fast solve (polished)
+    eps_retry: 1.0e-05       # tolerance of the retry when the fast solve misses the margin
+    max_iter: 4000
+    box_margin: 0.005        # m: boxes shrunk inside the solver so solutions meet the real bounds exactly
+    limit_margin: 0.001      # v_max, a_max scaled by 1 - this inside the solver
+
+monitor:                     # stage `monitor`: ρ(s, φ) for every trajectory and bank formula
   backend: vectorized        # vectorized | rtamt (the reference; orders of magnitude slower)
+  episode_steps: 301         # samples per trajectory (30 s); shorter flights hold their final rest state
+  rtamt_check_pairs: 200     # random pairs re-evaluated with rtamt; any |diff| > 1e-9 fails the stage

@@ -40,3 +40,9 @@ def run_stage(stage: str, sections: tuple[str, ...], body: Callable[[config.Para
         print(f"stage {stage} failed: {err}", file=sys.stderr)
         raise SystemExit(1) from None
     print(f"{stage}: {summary} ({time.perf_counter() - started:.1f} s)")
+
+
+def fan_out_options(params: config.Params) -> dict[str, Any]:
+    """The orchestration section as keyword arguments of :func:`lvla.parallel.fan_out`."""
+    o = params.orchestration
+    return {"runner": o.runner, "workers": o.workers, "dask_address": o.dask_address}

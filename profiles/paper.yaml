@@ -4,3 +4,18 @@ formulas:
     train: 60
     unseen_parameter: 2
     unseen_structure: 20
+crate:                       # Appendix CRATE "Dataset": the paper's frozen configuration
+  n_routes: 5
+  route_penalty: 20.0
+  timings_per_route: 5       # 5 timings x 6 draws = 30 draws per route
+  draws_per_timing: 6
+  sigma: 0.1
+  attractor_weight: 8.0
+  duration_range: [7.0, 15.0]
+  degree: 5
+  clearance: 0.27
+  margin: 0.32
+  v_max: 5.0
+  a_max: 10.0
+  t_max: 30.0
+  max_trajectories_per_task: 50

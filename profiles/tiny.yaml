@@ -7,3 +7,12 @@ formulas:
     unseen_parameter: 1
     unseen_structure: 2
   max_horizon: 60
+scenes:
+  n_envs: 2
+crate:
+  n_routes: 2
+  timings_per_route: 2
+  draws_per_timing: 2
+  max_trajectories_per_task: 3
+monitor:
+  rtamt_check_pairs: 20

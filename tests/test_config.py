@@ -66,6 +66,15 @@ def test_wrong_type_names_the_dotted_key(path):
         (("stl", "signals"), ["x", "x", "y"], "stl.signals: signal names must be distinct"),
         (("stl", "signals"), ["x", "until"], "reserved word"),
         (("monitor", "backend"), "fast", "monitor.backend: Input should be 'vectorized' or 'rtamt'"),
+        (("monitor", "episode_steps"), 150, "monitor.episode_steps: 150 is too short"),
+        (("crate", "duration_range"), [7.0, 40.0], "crate.duration_range: must lie in (0, t_max = 30.0]"),
+        (("crate", "duration_range"), [9.0, 8.0], "crate.duration_range: must have lo < hi"),
+        (("crate", "clearance"), 0.4, "crate.margin: must exceed clearance"),
+        (("crate", "connect_radius"), 0.1, "crate.connect_radius: must be >= grid_step"),
+        (("crate", "route_penalty"), 1.0, "crate.route_penalty: Input should be greater than 1"),
+        (("scenes", "clearance"), 0.3, "scenes.clearance: 0.3 must be >= crate.margin"),
+        (("scenes", "n_targets"), [3, 8], "scenes.n_targets: the low end must be >= 4"),
+        (("scenes", "n_crates"), [4, 2], "scenes.n_crates: must have lo <= hi"),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):

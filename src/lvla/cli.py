@@ -48,6 +48,39 @@ def _bench_stl(args: argparse.Namespace) -> int:
     return 0 if result.identical and result.ratio >= TARGET_RATIO else 1
 
 
+def _scene_instances(params: config.Params) -> list:
+    """The CRATE instances of the warehouses and tasks the scenes stage builds from ``params``."""
+    from lvla.crate import instance_for
+    from lvla.scenes import SceneSpec, generate_warehouse, make_tasks
+    from lvla.seeds import rng_for
+
+    spec = SceneSpec(**params.scenes.model_dump(exclude={"n_envs"}))
+    out = []
+    for env in range(params.scenes.n_envs):
+        warehouse = generate_warehouse(env, spec, rng_for(params.seed, "scenes", env))
+        out += [instance_for(warehouse, t) for t in make_tasks(warehouse, rng_for(params.seed, "scenes", "tasks", env))]
+    return out
+
+
+def _bench_crate(args: argparse.Namespace) -> int:
+    from lvla.bench.crate import TARGET_REUSE, TARGET_SCALE_S, bench_reuse, bench_scale, report_reuse, report_scale
+    from lvla.crate import crate_spec
+
+    params = config.load(args.params, args.profile)
+    spec = crate_spec(params.crate, params.rate_hz)
+    instances = _scene_instances(params)
+    reuse = bench_reuse(instances[: args.reuse_instances], spec, args.draws, params.seed)
+    print(report_reuse(reuse, args.draws))
+    ok = reuse.ratio >= TARGET_REUSE
+    if not args.skip_scale:
+        o = params.orchestration
+        seconds, n_traj, totals = bench_scale(instances, spec, params.seed, runner=o.runner, workers=o.workers,
+                                              dask_address=o.dask_address)  # fmt: skip
+        print(report_scale(seconds, n_traj, len(instances), totals, o.workers))
+        ok = ok and seconds <= TARGET_SCALE_S
+    return 0 if ok else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="lvla", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -72,6 +105,13 @@ def build_parser() -> argparse.ArgumentParser:
     stl.add_argument("--steps", type=int, default=300)
     stl.add_argument("--scale", type=int, default=1000, help="trajectories for the whole-bank throughput")
     stl.set_defaults(func=_bench_stl)
+    crate = bench.add_parser("crate", help="QP factorization reuse, and the crate stage at the paper's scale")
+    crate.add_argument("--params", default="params.yaml")
+    crate.add_argument("--profile", default="profiles/paper.yaml", help="overlay giving the scale (default: paper)")
+    crate.add_argument("--draws", type=int, default=30, help="draws per route timing in the reuse benchmark")
+    crate.add_argument("--reuse-instances", type=int, default=6, help="instances whose routes the reuse bench uses")
+    crate.add_argument("--skip-scale", action="store_true", help="only the reuse benchmark")
+    crate.set_defaults(func=_bench_crate)
     return parser
 
 

@@ -116,21 +116,129 @@ class FormulasConfig(Section):
         return self
 
 
+Range = tuple[float, float]
+Vec3 = tuple[float, float, float]
+
+
+def _ordered(name: str, pair: tuple, strict: bool = True) -> None:
+    lo, hi = pair
+    if (strict and not lo < hi) or (not strict and not lo <= hi):
+        raise ValueError(f"{name}: must have lo {'<' if strict else '<='} hi, got [{lo}, {hi}]")
+
+
+class ScenesConfig(Section):
+    """Randomized warehouses and their six NL tasks (stage ``scenes``)."""
+
+    n_envs: int = Field(10, ge=1, le=1000)
+    workspace: Vec3 = (10.0, 8.0, 3.2)  # room size W x D x H (m); the workspace is [0, W] x [0, D] x [0, H]
+    n_shelves: tuple[int, int] = (2, 4)  # inclusive range of assets of each kind per warehouse
+    n_crates: tuple[int, int] = (3, 6)
+    n_pallets: tuple[int, int] = (1, 3)
+    n_tables: tuple[int, int] = (1, 2)
+    n_targets: tuple[int, int] = (6, 10)  # targets per warehouse, the start pad included
+    start_half: Vec3 = (0.2, 0.2, 0.1)  # half-widths of the start region S (m)
+    target_half: Vec3 = (0.3, 0.3, 0.25)  # half-widths of a target box, sized for a Mavic 2 Pro (m)
+    clearance: float = Field(0.32, gt=0)  # S and targets keep this from obstacles and walls (>= crate.margin)
+    grid_step: float = Field(0.25, gt=0)  # resolution of the solvability check (m)
+    max_resamples: int = Field(100, ge=1)  # unsolvable draws are redrawn at most this often
+    min_gap: float = Field(0.9, ge=0)  # aisle between obstacles, and from the walls (m)
+    min_target_separation: float = Field(1.0, ge=0)  # between target centres (m)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ScenesConfig:
+        for name in ("n_shelves", "n_crates", "n_pallets", "n_tables", "n_targets"):
+            _ordered(name, getattr(self, name), strict=False)
+            if getattr(self, name)[0] < 0:
+                raise ValueError(f"{name}: counts must be >= 0")
+        if self.n_targets[0] < 4:
+            raise ValueError("n_targets: the low end must be >= 4 (the start pad and three for reach_three)")
+        if min(self.workspace) <= 0 or min(self.start_half) <= 0 or min(self.target_half) <= 0:
+            raise ValueError("workspace: sizes and half-widths must be positive")
+        return self
+
+
+class CrateSolverConfig(Section):
+    """OSQP tolerances of the Bézier QPs (see lvla.crate.qp for why the margins make solutions exact)."""
+
+    eps: float = Field(3e-3, gt=0, lt=1)  # tolerance of the fast first solve
+    eps_retry: float = Field(1e-5, gt=0, lt=1)  # tolerance of the retry when the fast solve misses the margin
+    max_iter: int = Field(4000, ge=10)
+    box_margin: float = Field(5e-3, ge=0)  # m: boxes shrunk by this inside the solver
+    limit_margin: float = Field(1e-3, ge=0, lt=0.5)  # v_max and a_max scaled by 1 - this inside the solver
+
+
+class CrateConfig(Section):
+    """CRATE certified demonstrations (stage ``crate``; Appendix CRATE)."""
+
+    margin: float = Field(0.32, gt=0)  # m: roadmap clearance from obstacles and walls
+    clearance: float = Field(0.27, gt=0)  # δ: corridor clearance
+    grid_step: float = Field(0.4, gt=0)  # roadmap grid spacing (m)
+    connect_radius: float = Field(0.7, gt=0)  # r_c (m)
+    n_routes: int = Field(3, ge=1)  # n_r
+    route_penalty: float = Field(20.0, gt=1)  # β
+    growth_step: float = Field(0.25, gt=0)  # corridor growth per face per round (m)
+    max_box_extent: float = Field(4.0, gt=0)  # largest corridor box edge (m)
+    timings_per_route: int = Field(4, ge=1)  # distinct T per route (one factorization each)
+    draws_per_timing: int = Field(3, ge=1)  # attractor/start draws sharing a timing
+    sigma: float = Field(0.1, ge=0)  # σ: attractor spread, in box half-widths
+    attractor_weight: float = Field(8.0, ge=0)  # λ
+    duration_range: Range = (7.0, 15.0)  # [T_lo, T_hi] (s)
+    t_max: float = Field(30.0, gt=0)  # T_max (s)
+    degree: int = Field(5, ge=4, le=9)  # d
+    v_max: float = Field(5.0, gt=0)  # m/s per axis
+    a_max: float = Field(10.0, gt=0)  # m/s² per axis
+    dirichlet_kappa: float | None = Field(None, gt=0)  # κ of w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
+    max_trajectories_per_task: int = Field(20, ge=1)
+    solver: CrateSolverConfig = CrateSolverConfig()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> CrateConfig:
+        _ordered("duration_range", self.duration_range)
+        if self.duration_range[0] <= 0 or self.duration_range[1] > self.t_max:
+            raise ValueError(f"duration_range: must lie in (0, t_max = {self.t_max}], got {list(self.duration_range)}")
+        if not self.margin > self.clearance:
+            raise ValueError(f"margin: must exceed clearance (m > δ) so a corridor fits, got {self.margin}")
+        if self.connect_radius < self.grid_step:
+            raise ValueError(f"connect_radius: must be >= grid_step ({self.grid_step}) or the grid has no edges")
+        return self
+
+
 class MonitorConfig(Section):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
     backend: Literal["vectorized", "rtamt"] = "vectorized"
+    episode_steps: int = Field(301, ge=2)  # samples per evaluated trajectory; shorter ones hold their last state
+    rtamt_check_pairs: int = Field(200, ge=0)  # random (trajectory, formula) pairs re-evaluated by rtamt
 
 
 class Params(Section):
     """The whole of params.yaml."""
 
     seed: int = Field(0, ge=0, lt=2**32)  # global seed; every stage derives its own from it
+    rate_hz: float = Field(10.0, gt=0)  # control and sample rate: STL bounds and trajectories are in its steps
     orchestration: OrchestrationConfig = OrchestrationConfig()
     tracking: TrackingConfig = TrackingConfig()
     stl: StlConfig = StlConfig()
     formulas: FormulasConfig = FormulasConfig()
+    scenes: ScenesConfig = ScenesConfig()
+    crate: CrateConfig = CrateConfig()
     monitor: MonitorConfig = MonitorConfig()
+
+    @model_validator(mode="after")
+    def _episodes_cover_formulas_and_flights(self) -> Params:
+        longest = int(round(self.crate.t_max * self.rate_hz)) + 1
+        if self.monitor.episode_steps < max(self.formulas.max_horizon + 1, longest):
+            raise ValueError(
+                f"monitor.episode_steps: {self.monitor.episode_steps} is too short; it must cover the longest formula "
+                f"(formulas.max_horizon + 1 = {self.formulas.max_horizon + 1}) and the longest flight "
+                f"(crate.t_max * rate_hz + 1 = {longest})"
+            )
+        if self.scenes.clearance < self.crate.margin:
+            raise ValueError(
+                f"scenes.clearance: {self.scenes.clearance} must be >= crate.margin ({self.crate.margin}) so the start "
+                "and every target connect to the roadmap"
+            )
+        return self
 
     @model_validator(mode="after")
     def _thresholds_cover_vocabulary(self) -> Params:

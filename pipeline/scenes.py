@@ -1,0 +1,49 @@
+"""Stage `scenes`: randomized warehouses, their six NL tasks, and one MuJoCo model per warehouse."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from _common import run_stage
+
+from lvla import config
+from lvla.artifacts import atomic_path, write_parquet
+from lvla.scenes import (
+    ENVS_SCHEMA,
+    TASKS_SCHEMA,
+    SceneSpec,
+    envs_table,
+    generate_warehouse,
+    make_tasks,
+    tasks_table,
+    warehouse_mjcf,
+)
+from lvla.seeds import rng_for
+
+OUT = Path("artifacts/scenes")
+
+
+def scenes(params: config.Params, tracker: Any) -> str:
+    cfg = params.scenes
+    spec = SceneSpec(**cfg.model_dump(exclude={"n_envs"}))
+    try:
+        warehouses = [generate_warehouse(i, spec, rng_for(params.seed, "scenes", i)) for i in range(cfg.n_envs)]
+    except ValueError as err:
+        raise config.ParamsError(f"scenes: {err}") from None
+    tasks = [t for w in warehouses for t in make_tasks(w, rng_for(params.seed, "scenes", "tasks", w.env_id))]
+    write_parquet(envs_table(warehouses), OUT / "envs.parquet", ENVS_SCHEMA)
+    write_parquet(tasks_table(tasks), OUT / "tasks.parquet", TASKS_SCHEMA)
+    for w in warehouses:
+        with atomic_path(OUT / "mjcf" / f"env_{w.env_id:02d}.xml") as tmp:
+            tmp.write_text(warehouse_mjcf(w))
+    obstacles = sum(len(w.obstacles) for w in warehouses) / len(warehouses)
+    targets = sum(len(w.targets) for w in warehouses) / len(warehouses)
+    tracker.log_metrics({"envs": len(warehouses), "tasks": len(tasks), "obstacles_per_env": obstacles,
+                         "targets_per_env": targets})  # fmt: skip
+    tracker.log_artifact(OUT / "tasks.parquet")
+    return f"{len(warehouses)} warehouses ({obstacles:.1f} obstacles, {targets:.1f} targets each), {len(tasks)} tasks"
+
+
+if __name__ == "__main__":
+    run_stage("scenes", ("seed", "scenes"), scenes)

@@ -1,0 +1,174 @@
+"""CRATE on one problem instance: routes → corridors → timings → randomized Bézier QPs → trajectories.
+
+Randomization touches only the objective (attractors α_q = clip_{B_q}(b_q + σ h_q ⊙ η)), the start
+s_0 ~ U(S) and the time allocation (T ~ U[T_lo, T_hi], optional Dirichlet weights). Draws are
+grouped by (timing, route): every draw of a group reuses the group's OSQP factorization. Groups
+run timing-major (all routes at the first timing, then the next timing, ...), and planning stops
+once ``max_trajectories`` trajectories are kept, so the kept set spreads over every route.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lvla.crate.bezier import evaluate
+from lvla.crate.corridor import Corridor, CorridorError, build_corridor
+from lvla.crate.qp import CorridorQP, QPSettings
+from lvla.crate.roadmap import alternative_routes, build_roadmap
+from lvla.crate.timing import allocate, duration_weights
+from lvla.seeds import derive_seed
+
+
+@dataclass(frozen=True)
+class Instance:
+    """A problem instance (Problem "data" of the appendix); boxes are (2, 3) arrays [lo, hi], metres."""
+
+    env_id: int
+    task_id: int
+    workspace: np.ndarray
+    obstacles: np.ndarray  # (n, 2, 3)
+    start: np.ndarray  # S
+    targets: np.ndarray  # (k, 2, 3), in visiting order
+
+
+@dataclass(frozen=True)
+class CrateSpec:
+    """The frozen CRATE configuration (Appendix "Dataset" for the paper's values)."""
+
+    margin: float = 0.32  # m: roadmap clearance, > clearance so a corridor always fits
+    clearance: float = 0.27  # δ: corridor boxes keep this from obstacles and walls
+    grid_step: float = 0.4
+    connect_radius: float = 0.7  # r_c
+    n_routes: int = 5  # n_r
+    route_penalty: float = 20.0  # β
+    growth_step: float = 0.25
+    max_box_extent: float = 4.0
+    timings_per_route: int = 5
+    draws_per_timing: int = 6
+    sigma: float = 0.1  # σ
+    duration_range: tuple[float, float] = (7.0, 15.0)  # [T_lo, T_hi], s
+    t_max: float = 30.0
+    dirichlet_kappa: float | None = None  # κ; None: w_q = ℓ_q
+    rate_hz: float = 10.0
+    max_trajectories: int = 50
+    qp: QPSettings = field(default_factory=QPSettings)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """One certified demonstration: the spline and its samples at rate_hz."""
+
+    env_id: int
+    task_id: int
+    route: int
+    timing: int
+    draw: int
+    seed: int
+    durations: np.ndarray  # (M,)
+    control_points: np.ndarray  # (M, d+1, 3)
+    target_times: np.ndarray  # (k,) τ_k, on the sample grid
+    time: np.ndarray  # (K,)
+    position: np.ndarray  # (K, 3)
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.durations.sum())
+
+
+def inner_box(target: np.ndarray) -> np.ndarray:
+    """G̃_k: concentric, half-widths halved on axes wider than 0.2 m (arrivals are visits, not grazes)."""
+    centre, half = target.mean(axis=0), (target[1] - target[0]) / 2
+    half = np.where(2 * half > 0.2, half / 2, half)
+    return np.stack([centre - half, centre + half])
+
+
+def sample(control_points: np.ndarray, durations: np.ndarray, rate_hz: float) -> tuple[np.ndarray, ...]:
+    """Time, position, velocity, acceleration at rate_hz from 0 to T (T is on the grid)."""
+    steps = int(round(durations.sum() * rate_hz))
+    time = np.arange(steps + 1) / rate_hz
+    return time, *(evaluate(control_points, durations, time, order) for order in range(3))
+
+
+def _attractors(boxes: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
+    centre, half = boxes.mean(axis=1), (boxes[:, 1] - boxes[:, 0]) / 2
+    return np.clip(centre + sigma * half * rng.standard_normal(centre.shape), boxes[:, 0], boxes[:, 1])
+
+
+def _corridors(instance: Instance, spec: CrateSpec, counts: Counter) -> list[Corridor]:
+    waypoints = np.concatenate([instance.start.mean(axis=0)[None], instance.targets.mean(axis=1)])
+    roadmap = build_roadmap(
+        instance.workspace, instance.obstacles, waypoints, spec.margin, spec.grid_step, spec.connect_radius
+    )
+    routes = alternative_routes(roadmap, spec.n_routes, spec.route_penalty)
+    counts["routes_found"] += len(routes)
+    corridors = []
+    for route in routes:
+        try:
+            corridors.append(
+                build_corridor(
+                    route,
+                    instance.start,
+                    instance.workspace,
+                    instance.obstacles,
+                    spec.clearance,
+                    spec.growth_step,
+                    spec.max_box_extent,
+                )  # fmt: skip
+            )
+        except CorridorError:
+            counts["corridors_discarded"] += 1
+    return corridors
+
+
+def plan_instance(instance: Instance, spec: CrateSpec, seed: int) -> tuple[list[Trajectory], dict[str, int]]:
+    """Up to ``spec.max_trajectories`` admissible trajectories and the per-step counts."""
+    counts: Counter = Counter(routes_found=0, corridors_discarded=0, qp_draws=0, qp_infeasible=0, qp_inaccurate=0)
+    corridors = _corridors(instance, spec, counts)
+    inner = np.stack([inner_box(t) for t in instance.targets])
+    kept: list[Trajectory] = []
+    key = (seed, "crate", instance.env_id, instance.task_id)
+    for timing in range(spec.timings_per_route):
+        for route, corridor in enumerate(corridors):
+            if len(kept) >= spec.max_trajectories:
+                break
+            t_rng = np.random.default_rng(derive_seed(*key, route, "timing", timing))
+            total = t_rng.uniform(*spec.duration_range)
+            weights = duration_weights(corridor.lengths, t_rng, spec.dirichlet_kappa)
+            durations = allocate(weights, corridor.leg_ends, total, spec.rate_hz, spec.t_max)
+            reach = dict(zip(corridor.leg_ends, inner, strict=True))
+            qp = CorridorQP(corridor.boxes, reach, durations, spec.qp)
+            for draw in range(spec.draws_per_timing):
+                if len(kept) >= spec.max_trajectories:
+                    break
+                draw_id = timing * spec.draws_per_timing + draw
+                draw_seed = derive_seed(*key, route, draw_id)
+                rng = np.random.default_rng(draw_seed)
+                start = rng.uniform(instance.start[0], instance.start[1])
+                ctrl, status = qp.solve(start, _attractors(corridor.boxes, spec.sigma, rng))
+                counts["qp_draws"] += 1
+                if ctrl is None:
+                    counts[f"qp_{status}"] += 1
+                    continue
+                knots = np.cumsum(durations)[list(corridor.leg_ends)]
+                target_times = np.round(knots * spec.rate_hz) / spec.rate_hz
+                kept.append(
+                    Trajectory(
+                        instance.env_id,
+                        instance.task_id,
+                        route,
+                        timing,
+                        draw_id,
+                        draw_seed,
+                        durations,
+                        ctrl,
+                        target_times,
+                        *sample(ctrl, durations, spec.rate_hz),
+                    )  # fmt: skip
+                )
+    counts["trajectories_kept"] = len(kept)
+    return kept, dict(counts)

@@ -1,0 +1,37 @@
+"""The monitor stage's library: episodes, table layout, rtamt spot check."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lvla.monitor import episode_signals, robustness_matrix, robustness_table, rtamt_spot_check
+
+
+def test_short_flights_hold_their_final_state():
+    a = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])
+    b = np.array([[5.0, 5.0, 5.0]] * 4)
+    out = episode_signals([a, b], 4)
+    np.testing.assert_array_equal(out[0], [[0, 0, 0], [1, 2, 3], [1, 2, 3], [1, 2, 3]])
+    np.testing.assert_array_equal(out[1], b)
+    with pytest.raises(ValueError, match="more than the episode"):
+        episode_signals([np.zeros((5, 3))], 4)
+
+
+def test_table_is_trajectory_major():
+    rho = np.array([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])
+    table = robustness_table(np.array([10, 11]), np.array([0, 1, 2]), rho).to_pydict()
+    assert table["traj_id"] == [10, 10, 10, 11, 11, 11]
+    assert table["formula_id"] == [0, 1, 2, 0, 1, 2]
+    assert table["rho"] == [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+
+
+def test_spot_check_finds_a_wrong_value():
+    rng = np.random.default_rng(0)
+    signals = rng.normal(size=(6, 40, 3)).cumsum(axis=1)
+    texts = ["eventually[0:20](x >= 0.0)", "always[0:30](y <= 1.0)"]
+    rho = robustness_matrix(signals, texts, ("x", "y", "z"))
+    assert rtamt_spot_check(signals, texts, rho, ("x", "y", "z"), 30, np.random.default_rng(1)) == 0.0
+    broken = rho.copy()
+    broken[:, 1] += 0.5
+    assert rtamt_spot_check(signals, texts, broken, ("x", "y", "z"), 30, np.random.default_rng(1)) == pytest.approx(0.5)
