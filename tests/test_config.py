@@ -75,6 +75,7 @@ def test_wrong_type_names_the_dotted_key(path):
         (("scenes", "clearance"), 0.3, "scenes.clearance: 0.3 must be >= crate.margin"),
         (("scenes", "n_targets"), [3, 8], "scenes.n_targets: the low end must be >= 4"),
         (("scenes", "n_crates"), [4, 2], "scenes.n_crates: must have lo <= hi"),
+        (("formulas", "thresholds", "z"), [0.2, 5.0], "formulas.thresholds.z: [0.2, 5.0] must lie inside the room"),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):

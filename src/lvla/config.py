@@ -233,6 +233,13 @@ class Params(Section):
                 f"(formulas.max_horizon + 1 = {self.formulas.max_horizon + 1}) and the longest flight "
                 f"(crate.t_max * rate_hz + 1 = {longest})"
             )
+        for axis, name in enumerate("xyz"):
+            lo, hi = self.formulas.thresholds.get(name, (0.0, 0.0))
+            if name in self.stl.signals and not 0.0 <= lo < hi <= self.scenes.workspace[axis]:
+                raise ValueError(
+                    f"formulas.thresholds.{name}: [{lo}, {hi}] must lie inside the room, "
+                    f"[0, {self.scenes.workspace[axis]}] (scenes.workspace)"
+                )
         if self.scenes.clearance < self.crate.margin:
             raise ValueError(
                 f"scenes.clearance: {self.scenes.clearance} must be >= crate.margin ({self.crate.margin}) so the start "
