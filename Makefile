@@ -13,10 +13,22 @@ export MLFLOW_DISABLE_TELEMETRY := true
 export PREFECT_SERVER_ANALYTICS_ENABLED := false
 export PREFECT_LOGGING_LEVEL := WARNING
 export PREFECT_HOME := $(CURDIR)/.prefect
+export MUJOCO_GL ?= egl
+# Headless OpenGL for MuJoCo: EGL on Mesa's llvmpipe, OSMesa as the fallback (MUJOCO_GL=osmesa).
+SYSTEM_PACKAGES := libegl1 libgl1-mesa-dri libosmesa6
 
-.PHONY: setup repro test lint bench mlflow-ui clean-venv
+.PHONY: setup system-packages repro test lint bench mlflow-ui clean-venv
 
-setup: $(STAMP) .dvc/.configured
+setup: system-packages $(STAMP) .dvc/.configured
+
+# Debian packages the stages need, installed only when missing (as root, or through sudo).
+system-packages:
+	@missing=$$(for p in $(SYSTEM_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages: $$missing"; \
+	  sudo=$$([ "$$(id -u)" = 0 ] || echo sudo); \
+	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
 
 # The venv is rebuilt when a requirement file changes. Order matters: the local CPU torch wheel
 # first (so nothing pulls a CUDA build), then the pinned stack, then rtamt without its antlr4 pin.
@@ -52,6 +64,7 @@ lint: setup
 bench: setup
 	$(BIN)/lvla bench stl
 	$(BIN)/lvla bench crate
+	$(BIN)/lvla bench render
 
 mlflow-ui: setup
 	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db --host 127.0.0.1 --port 5000 --workers 1

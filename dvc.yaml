@@ -23,6 +23,7 @@ stages:
       - pipeline/scenes.py
       - pipeline/_common.py
       - src/lvla/scenes
+      - src/lvla/sim/model.py
       - src/lvla/seeds.py
       - src/lvla/artifacts.py
     params:
@@ -70,3 +71,19 @@ stages:
       - monitor
     outs:
       - artifacts/monitor/robustness.parquet
+
+  render:
+    cmd: python pipeline/render.py
+    deps:
+      - pipeline/render.py
+      - pipeline/_common.py
+      - artifacts/crate/trajectories.parquet
+      - artifacts/scenes/mjcf
+      - src/lvla/sim
+      - src/lvla/crate/tables.py
+      - src/lvla/artifacts.py
+    params:
+      - render
+      - sim.heading_smoothing
+    outs:
+      - artifacts/render

@@ -76,6 +76,22 @@ crate:                       # stage `crate`: CRATE certified demonstrations (pa
     box_margin: 0.005        # m: boxes shrunk inside the solver so solutions meet the real bounds exactly
     limit_margin: 0.001      # v_max, a_max scaled by 1 - this inside the solver
 
+sim:                         # the closed-loop simulator (used by render's heading rule and by eval)
+  mode: kinematic            # kinematic (position updates) | dynamic (PD-driven free body)
+  sigma_w: 0.01              # m: std of the disturbance w_t per step and axis
+  v_max: 5.0                 # m/s per axis
+  kp: 64.0                   # dynamic mode gains (1/s², 1/s)
+  kd: 16.0
+  thrust_to_weight: 2.0
+  physics_dt: 0.005          # s
+  heading_smoothing: 0.5     # the heading turns this fraction towards the travel direction per step
+  max_substep: 0.05          # m: collision checks along a kinematic step
+
+render:                      # stage `render`: egocentric + room-view frames of every demonstration
+  resolution: 64             # px, square
+  stride: 10                 # a frame pair every 10 steps (1 s)
+  shard_size: 50             # trajectories per output file
+
 monitor:                     # stage `monitor`: ρ(s, φ) for every trajectory and bank formula
   backend: vectorized        # vectorized | rtamt (the reference; orders of magnitude slower)
   episode_steps: 301         # samples per trajectory (30 s); shorter flights hold their final rest state

@@ -17,9 +17,9 @@ from lvla.scenes import (
     generate_warehouse,
     make_tasks,
     tasks_table,
-    warehouse_mjcf,
 )
 from lvla.seeds import rng_for
+from lvla.sim.model import complete_mjcf
 
 OUT = Path("artifacts/scenes")
 
@@ -36,7 +36,7 @@ def scenes(params: config.Params, tracker: Any) -> str:
     write_parquet(tasks_table(tasks), OUT / "tasks.parquet", TASKS_SCHEMA)
     for w in warehouses:
         with atomic_path(OUT / "mjcf" / f"env_{w.env_id:02d}.xml") as tmp:
-            tmp.write_text(warehouse_mjcf(w))
+            tmp.write_text(complete_mjcf(w))  # the warehouse with the drone and both cameras
     obstacles = sum(len(w.obstacles) for w in warehouses) / len(warehouses)
     targets = sum(len(w.targets) for w in warehouses) / len(warehouses)
     tracker.log_metrics({"envs": len(warehouses), "tasks": len(tasks), "obstacles_per_env": obstacles,

@@ -16,3 +16,7 @@ crate:
   max_trajectories_per_task: 3
 monitor:
   rtamt_check_pairs: 20
+render:
+  resolution: 32
+  stride: 20
+  shard_size: 10

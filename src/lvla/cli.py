@@ -7,7 +7,10 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
 from lvla import config
+from lvla.artifacts import ArtifactError
 
 
 def _params_check(args: argparse.Namespace) -> int:
@@ -51,14 +54,12 @@ def _bench_stl(args: argparse.Namespace) -> int:
 def _scene_instances(params: config.Params) -> list:
     """The CRATE instances of the warehouses and tasks the scenes stage builds from ``params``."""
     from lvla.crate import instance_for
-    from lvla.scenes import SceneSpec, generate_warehouse, make_tasks
+    from lvla.scenes import make_tasks
     from lvla.seeds import rng_for
 
-    spec = SceneSpec(**params.scenes.model_dump(exclude={"n_envs"}))
     out = []
-    for env in range(params.scenes.n_envs):
-        warehouse = generate_warehouse(env, spec, rng_for(params.seed, "scenes", env))
-        out += [instance_for(warehouse, t) for t in make_tasks(warehouse, rng_for(params.seed, "scenes", "tasks", env))]
+    for w in _scene_warehouses(params):
+        out += [instance_for(w, t) for t in make_tasks(w, rng_for(params.seed, "scenes", "tasks", w.env_id))]
     return out
 
 
@@ -79,6 +80,84 @@ def _bench_crate(args: argparse.Namespace) -> int:
         print(report_scale(seconds, n_traj, len(instances), totals, o.workers))
         ok = ok and seconds <= TARGET_SCALE_S
     return 0 if ok else 1
+
+
+def _bench_render(args: argparse.Namespace) -> int:
+    from lvla.bench.render import TARGET_SCALING, camera_fps, closed_loop_steps, stage_throughput
+    from lvla.crate import crate_spec, generate
+    from lvla.sim.frames import Shard
+    from lvla.sim.model import complete_mjcf
+
+    params = config.load(args.params)
+    res, instances = params.render.resolution, _scene_instances(params)[: args.instances]
+    warehouses = _scene_warehouses(params)
+    xml = {w.env_id: complete_mjcf(w) for w in warehouses}
+    fps = camera_fps(xml[0], res)
+    print(f"render bench at {res} px, one process: " + ", ".join(f"{c} {v:,.0f} fps" for c, v in fps.items()))
+    o = params.orchestration
+    trajectories, _ = generate(instances, crate_spec(params.crate, params.rate_hz), params.seed, runner=o.runner,
+                               workers=o.workers)  # fmt: skip
+    size = params.render.shard_size
+    shards = [
+        Shard(i, Path(f"frames-{i:04d}.parquet"), tuple(range(k, k + len(part))), tuple(t.env_id for t in part),
+              tuple(t.position for t in part), tuple(t.velocity for t in part), xml, res, params.render.stride,
+              params.sim.heading_smoothing)
+        for i, k in enumerate(range(0, len(trajectories), size))
+        for part in [trajectories[k : k + size]]
+    ]  # fmt: skip
+    one, frames = stage_throughput(shards, 1)
+    two, _ = stage_throughput(shards, 2)
+    verdict = "met" if two / one >= TARGET_SCALING else "MISSED"
+    print(f"render stage ({frames:,} frames, {len(trajectories)} trajectories): 1 worker {one:,.0f} frames/s, "
+          f"2 workers {two:,.0f} frames/s, {two / one:.2f}x (target >= {TARGET_SCALING}x: {verdict})")  # fmt: skip
+    starts = np.stack([trajectories[i % len(trajectories)].position[0] for i in range(100)])
+    envs = {trajectories[i % len(trajectories)].env_id for i in range(100)}
+    steps = closed_loop_steps(xml[min(envs)], starts, res)
+    print(f"closed-loop simulator: {steps:,.0f} steps/s for a batch of 100 rollouts, both cameras rendered per query")
+    return 0 if two / one >= TARGET_SCALING else 1
+
+
+def _scene_warehouses(params: config.Params) -> list:
+    from lvla.scenes import SceneSpec, generate_warehouse
+    from lvla.seeds import rng_for
+
+    spec = SceneSpec(**params.scenes.model_dump(exclude={"n_envs"}))
+    return [generate_warehouse(e, spec, rng_for(params.seed, "scenes", e)) for e in range(params.scenes.n_envs)]
+
+
+def _figure_tasks(args: argparse.Namespace) -> int:
+    """The six-task figure of one warehouse from the scenes and crate artifacts."""
+    from lvla.artifacts import read_table
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+    from lvla.report.tasks_figure import tasks_figure
+    from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
+    from lvla.sim.model import complete_mjcf
+    from lvla.sim.render import SceneRenderer
+
+    art = Path(args.artifacts)
+    warehouses = {
+        w.env_id: w for w in warehouses_from_table(read_table(art / "scenes/envs.parquet", ENVS_SCHEMA, "scenes"))
+    }
+    if args.env not in warehouses:
+        raise config.ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(warehouses)}")
+    warehouse = warehouses[args.env]
+    tasks = [
+        t
+        for t in tasks_from_table(read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes"))
+        if t.env_id == args.env
+    ]
+    table = read_table(art / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
+    paths: dict[int, list] = {}
+    for env, task, pos in zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(),
+                              column_arrays(table, "position"), strict=True):  # fmt: skip
+        if env == args.env:
+            paths.setdefault(task, []).append(pos)
+    centre = (np.asarray(warehouse.workspace_lo) + np.asarray(warehouse.workspace_hi)) / 2
+    with SceneRenderer(complete_mjcf(warehouse), 384) as renderer:
+        frame = renderer.render(np.array([[*warehouse.start_centre, 0.0]]))["room"][0]
+    out = tasks_figure(warehouse, tasks, paths, frame, Path(args.out or f"reports/figures/tasks_env{args.env}.png"))
+    print(f"wrote {out} ({sum(len(p) for p in paths.values())} demonstrations, room centre {centre.round(1).tolist()})")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,6 +191,17 @@ def build_parser() -> argparse.ArgumentParser:
     crate.add_argument("--reuse-instances", type=int, default=6, help="instances whose routes the reuse bench uses")
     crate.add_argument("--skip-scale", action="store_true", help="only the reuse benchmark")
     crate.set_defaults(func=_bench_crate)
+    render = bench.add_parser("render", help="camera fps, render-stage scaling, closed-loop steps/s")
+    render.add_argument("--params", default="params.yaml")
+    render.add_argument("--instances", type=int, default=18, help="(env, task) instances whose demos are rendered")
+    render.set_defaults(func=_bench_render)
+
+    figure = sub.add_parser("figure", help="figures from the artifacts").add_subparsers(dest="name", required=True)
+    tasks = figure.add_parser("tasks", help="the six tasks of one warehouse with demonstrations (Figure 2)")
+    tasks.add_argument("--env", type=int, default=0)
+    tasks.add_argument("--artifacts", default="artifacts")
+    tasks.add_argument("--out", help="PNG path (default reports/figures/tasks_env<N>.png)")
+    tasks.set_defaults(func=_figure_tasks)
     return parser
 
 
@@ -120,6 +210,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.func(args)
     except config.ParamsError as err:
+        print(err, file=sys.stderr)
+        return 2
+    except ArtifactError as err:
         print(err, file=sys.stderr)
         return 2
 

@@ -203,6 +203,28 @@ class CrateConfig(Section):
         return self
 
 
+class SimConfig(Section):
+    """The closed-loop simulator (lvla.sim.simulator): tracking, disturbance, heading rule."""
+
+    mode: Literal["kinematic", "dynamic"] = "kinematic"  # position updates, or a PD-driven free body
+    sigma_w: float = Field(0.01, ge=0)  # m: std of the disturbance w_t added per step and axis
+    v_max: float = Field(5.0, gt=0)  # m/s per axis
+    kp: float = Field(64.0, gt=0)  # 1/s² (dynamic mode)
+    kd: float = Field(16.0, ge=0)  # 1/s (dynamic mode)
+    thrust_to_weight: float = Field(2.0, gt=1)  # thrust limit (dynamic mode)
+    physics_dt: float = Field(0.005, gt=0, le=0.05)  # s (dynamic mode)
+    heading_smoothing: float = Field(0.5, gt=0, le=1)  # fraction of the turn towards the travel direction per step
+    max_substep: float = Field(0.05, gt=0)  # m: collision checks along a kinematic step
+
+
+class RenderConfig(Section):
+    """Egocentric and room-view frames of every demonstration (stage ``render``)."""
+
+    resolution: int = Field(64, ge=8, le=512)  # square frames (px)
+    stride: int = Field(10, ge=1)  # frames every this many 10 Hz steps
+    shard_size: int = Field(50, ge=1)  # trajectories per output file (one fan-out task each)
+
+
 class MonitorConfig(Section):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
@@ -222,6 +244,8 @@ class Params(Section):
     formulas: FormulasConfig = FormulasConfig()
     scenes: ScenesConfig = ScenesConfig()
     crate: CrateConfig = CrateConfig()
+    sim: SimConfig = SimConfig()
+    render: RenderConfig = RenderConfig()
     monitor: MonitorConfig = MonitorConfig()
 
     @model_validator(mode="after")

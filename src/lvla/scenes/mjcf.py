@@ -11,6 +11,10 @@ Model layout (all static geoms belong to the world body; lengths metres):
   group ``REGION_GROUP`` (3), which MuJoCo does not render by default, so cameras do not see the goal;
   enable the group in ``MjvOption.geomgroup`` to draw them for debugging.
 
+Rendering is sized for a CPU (Mesa llvmpipe): no shadow maps and no floor reflection, which cost
+10x in frame rate at 64 px. Walls and ceiling are in geom group ``WALL_GROUP`` (2), so the room-view
+camera, which sits outside the room, can hide them and look in like into a dollhouse.
+
 Collisions: floor, walls and obstacles use ``contype=1 conaffinity=1`` (default classes ``static``),
 so a drone geom with ``contype=1 conaffinity=1`` added later collides with all of them and with nothing
 else. The hooks ``extra_assets`` (inserted at the end of ``<asset>``) and ``extra_worldbody`` (at the
@@ -29,6 +33,7 @@ from lvla.scenes.model import Warehouse
 
 WALL_THICKNESS = 0.1  # metres
 REGION_GROUP = 3  # geom group of target / start boxes (hidden in default rendering)
+WALL_GROUP = 2  # geom group of walls and ceiling (the room-view camera hides it)
 FLOOR_RGB = ((0.42, 0.42, 0.45), (0.30, 0.30, 0.33))  # two mid greys, unlike any palette colour
 TARGET_RGBA = (0.2, 0.9, 0.2, 0.3)
 START_RGBA = (0.9, 0.9, 0.2, 0.3)
@@ -72,7 +77,7 @@ def _header(warehouse: Warehouse, extra_assets: str) -> list[str]:
         "  <default>",
         '    <default class="static">',
         '      <geom type="box" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>',
-        '      <default class="wall"><geom rgba="0.78 0.78 0.74 1"/></default>',
+        f'      <default class="wall"><geom rgba="0.78 0.78 0.74 1" group="{WALL_GROUP}"/></default>',
         '      <default class="obstacle"/>',
         "    </default>",
         '    <default class="region">',
@@ -82,7 +87,7 @@ def _header(warehouse: Warehouse, extra_assets: str) -> list[str]:
         "  <asset>",
         f'    <texture name="floor_tex" type="2d" builtin="checker" rgb1="{_fmt(FLOOR_RGB[0])}" '
         f'rgb2="{_fmt(FLOOR_RGB[1])}" width="512" height="512"/>',
-        f'    <material name="floor_mat" texture="floor_tex" texrepeat="{repeat}" reflectance="0.05"/>',
+        f'    <material name="floor_mat" texture="floor_tex" texrepeat="{repeat}"/>',
         *([extra_assets] if extra_assets else []),
         "  </asset>",
     ]
@@ -95,7 +100,7 @@ def warehouse_mjcf(warehouse: Warehouse, extra_worldbody: str = "", extra_assets
     light_z = hi[2] - 0.05
     body = [
         f'    <light name="light_0" pos="{_fmt([lo[0] + half[0] / 2, centre[1], light_z])}" dir="0 0 -1" '
-        'diffuse="0.5 0.5 0.5" castshadow="true"/>',
+        'diffuse="0.5 0.5 0.5" castshadow="false"/>',
         f'    <light name="light_1" pos="{_fmt([hi[0] - half[0] / 2, centre[1], light_z])}" dir="0 0 -1" '
         'diffuse="0.5 0.5 0.5" castshadow="false"/>',
         f'    <geom name="floor" type="plane" pos="{_fmt([centre[0], centre[1], lo[2]])}" '
