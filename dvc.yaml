@@ -87,3 +87,26 @@ stages:
       - sim.heading_smoothing
     outs:
       - artifacts/render
+
+  curate:
+    cmd: python pipeline/curate.py
+    deps:
+      - pipeline/curate.py
+      - pipeline/_common.py
+      - artifacts/crate/trajectories.parquet
+      - artifacts/scenes/envs.parquet
+      - artifacts/monitor/robustness.parquet
+      - artifacts/formulas/bank.parquet
+      - src/lvla/curate
+      - src/lvla/seeds.py
+      - src/lvla/artifacts.py
+    params:
+      - seed
+      - curate
+    outs:
+      - artifacts/curate/groups.parquet
+      - artifacts/curate/demos.parquet
+      - artifacts/curate/pairs.parquet
+      - artifacts/curate/pretrain.parquet
+      - artifacts/curate/eval_entries.parquet
+      - artifacts/curate/stats.json

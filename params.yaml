@@ -96,3 +96,27 @@ monitor:                     # stage `monitor`: ρ(s, φ) for every trajectory a
   backend: vectorized        # vectorized | rtamt (the reference; orders of magnitude slower)
   episode_steps: 301         # samples per trajectory (30 s); shorter flights hold their final rest state
   rtamt_check_pairs: 200     # random pairs re-evaluated with rtamt; any |diff| > 1e-9 fails the stage
+
+curate:                      # stage `curate`: formula-groups, D+, P, S_pre, evaluation entries (rules: lvla.curate.rules)
+  start_cells: [2, 2, 1]     # neighbourhood rule: the start region S cut into this grid of cells
+  min_group_size: 2          # rollouts per comparable group
+  eps_sat: 0.05              # ε⁺ (m): clearly satisfying is ρ >= ε⁺
+  eps_viol: 0.05             # ε⁻ (m): clearly violating is ρ <= -ε⁻
+  min_satisfying: 1          # F: |C⁺| >= this
+  min_violating: 1           # F: |C⁻| >= this
+  sat_fraction: [0.1, 0.9]   # F: satisfied fraction of the group
+  max_ambiguous_fraction: 0.5   # F: at most this fraction with -ε⁻ < ρ < ε⁺
+  max_formulas_per_group: 6  # F: seeded subset per group
+  max_start_distance: 0.3    # G: m between the initial states of a pair
+  max_pairs_per_positive: 2  # G: nearest admissible violators per satisfying rollout
+  window_stride: 10          # action-window starts W_i (a multiple of render.stride)
+  pretrain:
+    pairs: 20000             # S_pre, balanced satisfied / violated, training formulas only
+    validation_fraction: 0.1
+    unseen_parameter_pairs: 2000   # evaluation-only pairs on Unseen Parameter formulas
+  entries:
+    seen: 12
+    unseen_parameter: 20
+    unseen_structure: 12
+    initial_states: 5        # closed-loop rollouts per entry
+    max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial

@@ -19,3 +19,9 @@ crate:                       # Appendix CRATE "Dataset": the paper's frozen conf
   a_max: 10.0
   t_max: 30.0
   max_trajectories_per_task: 50
+curate:
+  entries:                   # Section "Evaluation procedure": 60 / 99 / 56 entries, 10 initial states each
+    seen: 60
+    unseen_parameter: 99
+    unseen_structure: 56
+    initial_states: 10

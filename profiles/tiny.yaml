@@ -5,7 +5,7 @@ formulas:
   per_structure:
     train: 2
     unseen_parameter: 1
-    unseen_structure: 2
+    unseen_structure: 6
   max_horizon: 60
 scenes:
   n_envs: 2
@@ -20,3 +20,15 @@ render:
   resolution: 32
   stride: 20
   shard_size: 10
+curate:
+  start_cells: [1, 1, 1]     # three demonstrations per task: one group per (env, task)
+  window_stride: 20
+  pretrain:
+    pairs: 400
+    unseen_parameter_pairs: 40
+  entries:
+    seen: 3
+    unseen_parameter: 3
+    unseen_structure: 2
+    initial_states: 2
+    max_sat_fraction: 1.0

@@ -66,20 +66,20 @@ def read_parquet(path: Path | str, schema: pa.Schema, stage: str) -> pd.DataFram
     return read_table(path, schema, stage).to_pandas()
 
 
-def read_table(path: Path | str, schema: pa.Schema, stage: str) -> pa.Table:
-    """As :func:`read_parquet`, returning the Arrow table."""
+def read_table(path: Path | str, schema: pa.Schema, stage: str, columns: list[str] | None = None) -> pa.Table:
+    """As :func:`read_parquet`, returning the Arrow table (only ``columns`` when given)."""
     path = Path(path)
     _require(path, stage)
     try:
-        table = pq.read_table(path)
+        found = pq.read_schema(path)
+        if not found.equals(schema, check_metadata=False):
+            raise ArtifactError(
+                f"{path} does not have the schema stage '{stage}' writes (found {_describe(found)}, expected "
+                f"{_describe(schema)}); it was written by other code: rerun `dvc repro {stage}`"
+            )
+        return pq.read_table(path, columns=columns)
     except (OSError, pa.ArrowException) as err:
         raise ArtifactError(f"{path} is truncated or corrupted ({err}); rerun `dvc repro {stage}`") from None
-    if not table.schema.equals(schema, check_metadata=False):
-        raise ArtifactError(
-            f"{path} does not have the schema stage '{stage}' writes (found {_describe(table.schema)}, expected "
-            f"{_describe(schema)}); it was written by other code: rerun `dvc repro {stage}`"
-        )
-    return table
 
 
 def write_json(data: Any, path: Path | str) -> Path:

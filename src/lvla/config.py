@@ -225,6 +225,52 @@ class RenderConfig(Section):
     shard_size: int = Field(50, ge=1)  # trajectories per output file (one fan-out task each)
 
 
+class CuratePretrainConfig(Section):
+    """S_pre for the encoder's robust-semantics pre-training."""
+
+    pairs: int = Field(20000, ge=2)  # (trajectory, training formula) pairs, half satisfied, half violated
+    validation_fraction: float = Field(0.1, ge=0, lt=1)  # held out for validation
+    unseen_parameter_pairs: int = Field(2000, ge=0)  # evaluation-only pairs on Unseen Parameter formulas
+
+
+class CurateEntriesConfig(Section):
+    """Evaluation entries per split (paper: 60 / 99 / 56 with 10 initial states)."""
+
+    seen: int = Field(12, ge=1)
+    unseen_parameter: int = Field(20, ge=1)
+    unseen_structure: int = Field(12, ge=1)
+    initial_states: int = Field(5, ge=1)  # closed-loop rollouts per entry
+    max_sat_fraction: float = Field(0.9, gt=0, le=1)  # entries whose formula most demos satisfy are trivial
+
+
+class CurateConfig(Section):
+    """Formula-groups, D⁺, P, S_pre and evaluation entries (stage ``curate``; rules in lvla.curate.rules)."""
+
+    start_cells: tuple[int, int, int] = (2, 2, 1)  # neighbourhood rule: S cut into this grid of cells
+    min_group_size: int = Field(2, ge=2)  # rollouts per comparable group
+    eps_sat: float = Field(0.05, ge=0)  # ε⁺ (m): clearly satisfying is ρ >= ε⁺
+    eps_viol: float = Field(0.05, ge=0)  # ε⁻ (m): clearly violating is ρ <= -ε⁻
+    min_satisfying: int = Field(1, ge=1)
+    min_violating: int = Field(1, ge=1)
+    sat_fraction: tuple[float, float] = (0.1, 0.9)  # satisfied fraction of a kept group
+    max_ambiguous_fraction: float = Field(0.5, ge=0, le=1)  # of rollouts with -ε⁻ < ρ < ε⁺
+    max_formulas_per_group: int = Field(6, ge=1)
+    max_start_distance: float = Field(0.3, gt=0)  # G: m between the initial states of a pair
+    max_pairs_per_positive: int = Field(2, ge=1)  # G
+    window_stride: int = Field(10, ge=1)  # action-window starts W_i every this many steps
+    pretrain: CuratePretrainConfig = CuratePretrainConfig()
+    entries: CurateEntriesConfig = CurateEntriesConfig()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> CurateConfig:
+        _ordered("sat_fraction", self.sat_fraction, strict=False)
+        if not 0 <= self.sat_fraction[0] <= self.sat_fraction[1] <= 1:
+            raise ValueError(f"sat_fraction: must lie in [0, 1], got {list(self.sat_fraction)}")
+        if min(self.start_cells) < 1:
+            raise ValueError(f"start_cells: every axis needs >= 1 cell, got {list(self.start_cells)}")
+        return self
+
+
 class MonitorConfig(Section):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
@@ -247,6 +293,7 @@ class Params(Section):
     sim: SimConfig = SimConfig()
     render: RenderConfig = RenderConfig()
     monitor: MonitorConfig = MonitorConfig()
+    curate: CurateConfig = CurateConfig()
 
     @model_validator(mode="after")
     def _episodes_cover_formulas_and_flights(self) -> Params:
@@ -264,6 +311,11 @@ class Params(Section):
                     f"formulas.thresholds.{name}: [{lo}, {hi}] must lie inside the room, "
                     f"[0, {self.scenes.workspace[axis]}] (scenes.workspace)"
                 )
+        if self.curate.window_stride % self.render.stride:
+            raise ValueError(
+                f"curate.window_stride: {self.curate.window_stride} must be a multiple of render.stride "
+                f"({self.render.stride}) so every window start has rendered frames"
+            )
         if self.scenes.clearance < self.crate.margin:
             raise ValueError(
                 f"scenes.clearance: {self.scenes.clearance} must be >= crate.margin ({self.crate.margin}) so the start "

@@ -11,6 +11,7 @@ from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_from_table
 from lvla.monitor import ROBUSTNESS_SCHEMA
 from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA
+from lvla.stl.bank import BANK_SCHEMA
 
 pytestmark = pytest.mark.e2e
 
@@ -33,7 +34,8 @@ def test_monitor_chain_and_selective_reruns(tiny_repo):
     assert summary["totals"]["trajectories_kept"] == len(trajectories) > 0
     assert all(abs(np.abs(t.velocity[[0, -1]]).max()) < 1e-6 for t in trajectories)
     rho = read_table(art / "monitor/robustness.parquet", ROBUSTNESS_SCHEMA, "monitor")
-    assert rho.num_rows == len(trajectories) * 267  # the tiny bank
+    bank = read_table(art / "formulas/bank.parquet", BANK_SCHEMA, "formulas")
+    assert rho.num_rows == len(trajectories) * bank.num_rows
     assert "rtamt spot check max |diff| 0" in first.stdout
 
     tiny_repo.set_param("monitor.rtamt_check_pairs", 10)  # a monitor param: only monitor reruns

@@ -16,7 +16,7 @@ def test_formulas_stage_runs_caches_and_reruns_on_param_change(tiny_repo):
     assert "formulas:" in first.stdout and "over 90 structures" in first.stdout
     bank_path = tiny_repo.path / "artifacts/formulas/bank.parquet"
     bank = read_parquet(bank_path, BANK_SCHEMA, stage="formulas")
-    assert split_counts(bank) == {"train": 87 * 2, "unseen_parameter": 87, "unseen_structure": 3 * 2}
+    assert split_counts(bank) == {"train": 87 * 2, "unseen_parameter": 87, "unseen_structure": 3 * 6}
     assert all(parse(t) is not None for t in bank.text) and bank.horizon.max() <= 60
     assert (tiny_repo.path / "mlflow.db").exists()
 

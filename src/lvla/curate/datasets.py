@@ -1,0 +1,56 @@
+"""The supervision built from the retained formula-groups: D⁺, P and the encoder's S_pre.
+
+* D⁺: every clearly satisfying rollout of a retained (C, φ), with the action-window starts W_i =
+  {0, w, 2w, ...} below its length (w = ``window_stride``, a multiple of the render stride so every
+  window start has rendered observations). A chunk reaching past the end is completed by holding
+  the final rest state, as the monitor's episodes are.
+* P: the pairs admitted by G, with the shared task and environment.
+* S_pre ⊆ D × Φ: (trajectory, formula) pairs drawn uniformly from the training split, half with
+  ρ >= 0 and half with ρ < 0 (balanced, so sign accuracy is not won by predicting the majority),
+  a ``validation_fraction`` of them held out, plus a balanced set on Unseen Parameter formulas on
+  which the encoder is evaluated but never trained.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from lvla.seeds import rng_for
+
+
+def demos(labelled: pd.DataFrame, combos: pd.DataFrame, lengths: pd.Series, window_stride: int) -> pd.DataFrame:
+    """D⁺ rows (traj_id, formula_id, group_id, window_starts); ``lengths``: samples per traj_id."""
+    keys = ["group_id", "formula_id"]
+    rows = labelled[labelled["satisfied"]].merge(combos[keys], on=keys)
+    rows = rows.sort_values(["group_id", "formula_id", "traj_id"]).reset_index(drop=True)
+    starts = [np.arange(0, int(lengths[t]), window_stride, dtype=np.int32) for t in rows["traj_id"]]
+    return rows[["traj_id", "formula_id", "group_id"]].assign(window_starts=starts)
+
+
+def balanced_sample(pool: pd.DataFrame, total: int, rng: np.random.Generator) -> pd.DataFrame:
+    """Up to ``total`` rows, half with ρ >= 0 and half with ρ < 0 (fewer when a side runs out), sorted."""
+    positive, negative = pool[pool["rho"] >= 0], pool[pool["rho"] < 0]
+    half = min(total // 2, len(positive), len(negative))
+    picks = [side.iloc[rng.choice(len(side), size=half, replace=False)] for side in (positive, negative)]
+    return pd.concat(picks).sort_values(["traj_id", "formula_id"]).reset_index(drop=True)
+
+
+def pretrain_pairs(
+    robustness: pd.DataFrame,
+    train_ids: np.ndarray,
+    unseen_parameter_ids: np.ndarray,
+    pairs: int,
+    validation_fraction: float,
+    unseen_pairs: int,
+    seed: int,
+) -> pd.DataFrame:
+    """S_pre: (traj_id, formula_id, rho, part) with part in train | validation | unseen_parameter."""
+    train = balanced_sample(robustness[robustness["formula_id"].isin(train_ids)], pairs, rng_for(seed, "curate", "pre"))
+    held = rng_for(seed, "curate", "pre", "validation").random(len(train)) < validation_fraction
+    train = train.assign(part=np.where(held, "validation", "train"))
+    unseen_pool = robustness[robustness["formula_id"].isin(unseen_parameter_ids)]
+    unseen = balanced_sample(unseen_pool, unseen_pairs, rng_for(seed, "curate", "pre", "unseen")).assign(
+        part="unseen_parameter"
+    )
+    return pd.concat([train, unseen]).reset_index(drop=True)[["traj_id", "formula_id", "rho", "part"]]

@@ -1,0 +1,31 @@
+"""`dvc repro curate` end to end on the tiny profile; a rule that removes everything fails clearly."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from lvla.artifacts import read_table
+from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA, GROUPS_SCHEMA, PAIRS_SCHEMA, PRETRAIN_SCHEMA
+
+pytestmark = pytest.mark.e2e
+
+
+def test_curate_stage(tiny_repo):
+    run = tiny_repo.dvc("repro", "curate")
+    assert "curate:" in run.stdout and "formula-groups" in run.stdout
+    art = tiny_repo.path / "artifacts/curate"
+    tables = {name: read_table(art / f"{name}.parquet", schema, "curate") for name, schema in
+              (("groups", GROUPS_SCHEMA), ("demos", DEMOS_SCHEMA), ("pairs", PAIRS_SCHEMA),
+               ("pretrain", PRETRAIN_SCHEMA), ("eval_entries", ENTRIES_SCHEMA))}  # fmt: skip
+    assert all(t.num_rows > 0 for t in tables.values())
+    stats = json.loads((art / "stats.json").read_text())
+    assert stats["ours"]["formula_groups"] == tables["groups"].num_rows
+    assert stats["ours"]["entries"] == {"seen": 3, "unseen_parameter": 3, "unseen_structure": 2}
+    assert stats["paper"]["preference_pairs"] == 13494
+
+    tiny_repo.set_param("curate.max_start_distance", 1e-9)
+    failed = tiny_repo.dvc("repro", "curate", check=False)
+    assert failed.returncode != 0
+    assert "pair rule G admits no pair; relax curate.max_start_distance" in failed.stderr + failed.stdout
