@@ -65,6 +65,7 @@ bench: setup
 	$(BIN)/lvla bench stl
 	$(BIN)/lvla bench crate
 	$(BIN)/lvla bench render
+	$(BIN)/lvla bench policy
 
 mlflow-ui: setup
 	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db --host 127.0.0.1 --port 5000 --workers 1

@@ -110,3 +110,28 @@ stages:
       - artifacts/curate/pretrain.parquet
       - artifacts/curate/eval_entries.parquet
       - artifacts/curate/stats.json
+
+  pretrain_encoder:
+    cmd: python pipeline/pretrain_encoder.py
+    deps:
+      - pipeline/pretrain_encoder.py
+      - pipeline/_common.py
+      - artifacts/curate/pretrain.parquet
+      - artifacts/formulas/bank.parquet
+      - artifacts/crate/trajectories.parquet
+      - src/lvla/models/stl_encoder.py
+      - src/lvla/models/trajectory_encoder.py
+      - src/lvla/train/pretrain.py
+      - src/lvla/stl
+      - src/lvla/monitor.py
+      - src/lvla/artifacts.py
+    params:
+      - seed
+      - stl
+      - encoder
+      - monitor.episode_steps
+    outs:
+      - artifacts/models/stl_encoder.pt
+    metrics:
+      - reports/metrics/pretrain_encoder.json:
+          cache: false

@@ -120,3 +120,38 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
     unseen_structure: 12
     initial_states: 5        # closed-loop rollouts per entry
     max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial
+
+encoder:                     # stage `pretrain_encoder`: the STL syntax-graph encoder, pre-trained on S_pre
+  width: 64                  # GCN width
+  layers: 3                  # GCNConv rounds, child -> parent
+  out_dim: 64                # E_STL(φ) dimension
+  time_scale: 100.0          # temporal bounds divided by this (steps)
+  threshold_scale: 5.0       # thresholds divided by this (m)
+  traj_width: 64             # E_traj (discarded after pre-training)
+  head_width: 128            # g_ψ (discarded after pre-training)
+  epochs: 8
+  batch_size: 256
+  lr: 0.001
+  weight_decay: 0.0001
+  huber_delta: 1.0           # δ
+  rho_scale: 1.0             # c in tanh(ρ / c) (m)
+
+policy:                      # the π0.5-shaped policy; frames at render.resolution
+  width: 128
+  expert_width: 128
+  layers: 3
+  heads: 4
+  head_dim: 32
+  mlp_ratio: 4
+  chunk: 40                  # K actions per query
+  inference_steps: 10        # Euler steps from t = 1 to 0
+  use_state: true
+  spec_input: graph          # graph | text | none (each method overrides it)
+  spec_location: prefix      # prefix | action_expert
+  n_spec: 4                  # N_spec specification tokens
+  max_instruction_tokens: 32
+  max_formula_tokens: 160
+  lora_prefix_rank: 0        # 0 = full fine-tuning (the paper uses 16 / 32 on a 2B model)
+  lora_prefix_alpha: 16.0
+  lora_expert_rank: 0
+  lora_expert_alpha: 32.0

@@ -25,3 +25,6 @@ curate:
     unseen_parameter: 99
     unseen_structure: 56
     initial_states: 10
+policy:                      # LoRA as the paper (on our small model; the paper adapts a 2B VLM)
+  lora_prefix_rank: 16
+  lora_expert_rank: 32

@@ -16,6 +16,20 @@ crate:
   max_trajectories_per_task: 3
 monitor:
   rtamt_check_pairs: 20
+encoder:
+  width: 16
+  layers: 2
+  out_dim: 16
+  traj_width: 16
+  head_width: 32
+  epochs: 2
+  batch_size: 64
+policy:
+  width: 32
+  expert_width: 32
+  layers: 2
+  heads: 2
+  head_dim: 16
 render:
   resolution: 32
   stride: 20

@@ -117,6 +117,18 @@ def _bench_render(args: argparse.Namespace) -> int:
     return 0 if two / one >= TARGET_SCALING else 1
 
 
+def _bench_policy(args: argparse.Namespace) -> int:
+    from lvla.bench.policy import bench_policy, report
+    from lvla.models.policy import policy_config
+
+    params = config.load(args.params)
+    for spec in args.variants:
+        cfg = policy_config(params.policy, params.encoder, params.render.resolution, len(params.stl.signals),
+                            spec_input=spec)  # fmt: skip
+        print(report(cfg, bench_policy(cfg, args.batch_size)))
+    return 0
+
+
 def _scene_warehouses(params: config.Params) -> list:
     from lvla.scenes import SceneSpec, generate_warehouse
     from lvla.seeds import rng_for
@@ -195,6 +207,11 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--params", default="params.yaml")
     render.add_argument("--instances", type=int, default=18, help="(env, task) instances whose demos are rendered")
     render.set_defaults(func=_bench_render)
+    policy = bench.add_parser("policy", help="policy size, training throughput, sampling latency")
+    policy.add_argument("--params", default="params.yaml")
+    policy.add_argument("--batch-size", type=int, default=32)
+    policy.add_argument("--variants", nargs="+", default=["graph", "text", "none"], choices=["graph", "text", "none"])
+    policy.set_defaults(func=_bench_policy)
 
     figure = sub.add_parser("figure", help="figures from the artifacts").add_subparsers(dest="name", required=True)
     tasks = figure.add_parser("tasks", help="the six tasks of one warehouse with demonstrations (Figure 2)")

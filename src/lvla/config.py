@@ -271,6 +271,47 @@ class CurateConfig(Section):
         return self
 
 
+class EncoderSection(Section):
+    """The STL syntax-graph encoder and its robust-semantics pre-training (stage ``pretrain_encoder``)."""
+
+    width: int = Field(64, ge=4)  # GCN width
+    layers: int = Field(3, ge=1)  # GCNConv rounds, child → parent
+    out_dim: int = Field(64, ge=4)  # E_STL(φ) dimension
+    time_scale: float = Field(100.0, gt=0)  # temporal bounds are divided by this (steps)
+    threshold_scale: float = Field(5.0, gt=0)  # thresholds are divided by this (m)
+    traj_width: int = Field(64, ge=4)  # E_traj width (discarded after pre-training)
+    head_width: int = Field(128, ge=4)  # g_ψ width (discarded after pre-training)
+    epochs: int = Field(8, ge=1)
+    batch_size: int = Field(256, ge=1)
+    lr: float = Field(1e-3, gt=0)
+    weight_decay: float = Field(1e-4, ge=0)
+    huber_delta: float = Field(1.0, gt=0)  # δ of H_δ
+    rho_scale: float = Field(1.0, gt=0)  # c in tanh(ρ / c) (m)
+
+
+class PolicySection(Section):
+    """The π0.5-shaped policy (lvla.models.policy); frames come at render.resolution."""
+
+    width: int = Field(128, ge=8)  # prefix transformer width
+    expert_width: int = Field(128, ge=8)  # action expert width
+    layers: int = Field(3, ge=1)
+    heads: int = Field(4, ge=1)
+    head_dim: int = Field(32, ge=4)
+    mlp_ratio: int = Field(4, ge=1)
+    chunk: int = Field(40, ge=1)  # K actions per query
+    inference_steps: int = Field(10, ge=1)  # Euler steps
+    use_state: bool = True  # a drone-state token in the prefix
+    spec_input: Literal["graph", "text", "none"] = "graph"  # overridden per method by the train stages
+    spec_location: Literal["prefix", "action_expert"] = "prefix"
+    n_spec: int = Field(4, ge=1)  # N_spec specification tokens
+    max_instruction_tokens: int = Field(32, ge=4)
+    max_formula_tokens: int = Field(160, ge=8)  # the formula as text (prompt variant)
+    lora_prefix_rank: int = Field(0, ge=0)  # 0 = full fine-tuning (the paper: 16)
+    lora_prefix_alpha: float = Field(16.0, gt=0)
+    lora_expert_rank: int = Field(0, ge=0)  # (the paper: 32)
+    lora_expert_alpha: float = Field(32.0, gt=0)
+
+
 class MonitorConfig(Section):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
@@ -294,6 +335,8 @@ class Params(Section):
     render: RenderConfig = RenderConfig()
     monitor: MonitorConfig = MonitorConfig()
     curate: CurateConfig = CurateConfig()
+    encoder: EncoderSection = EncoderSection()
+    policy: PolicySection = PolicySection()
 
     @model_validator(mode="after")
     def _episodes_cover_formulas_and_flights(self) -> Params:
@@ -311,6 +354,10 @@ class Params(Section):
                     f"formulas.thresholds.{name}: [{lo}, {hi}] must lie inside the room, "
                     f"[0, {self.scenes.workspace[axis]}] (scenes.workspace)"
                 )
+        if self.render.resolution % 16:
+            raise ValueError(
+                f"render.resolution: {self.render.resolution} must be a multiple of 16 (the policy's 16 px patches)"
+            )
         if self.curate.window_stride % self.render.stride:
             raise ValueError(
                 f"curate.window_stride: {self.curate.window_stride} must be a multiple of render.stride "

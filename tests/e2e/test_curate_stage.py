@@ -1,4 +1,5 @@
-"""`dvc repro curate` end to end on the tiny profile; a rule that removes everything fails clearly."""
+"""`dvc repro pretrain_encoder` (through curate) end to end on the tiny profile; a rule that removes everything
+fails clearly."""
 
 from __future__ import annotations
 
@@ -12,9 +13,16 @@ from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA, GROUPS_SCHEMA, PAIR
 pytestmark = pytest.mark.e2e
 
 
-def test_curate_stage(tiny_repo):
-    run = tiny_repo.dvc("repro", "curate")
+def test_curate_and_pretrain_encoder_stages(tiny_repo):
+    run = tiny_repo.dvc("repro", "pretrain_encoder")
     assert "curate:" in run.stdout and "formula-groups" in run.stdout
+    assert "pretrain_encoder: E_STL pre-trained" in run.stdout
+    metrics = json.loads((tiny_repo.path / "reports/metrics/pretrain_encoder.json").read_text())
+    assert 0.0 <= metrics["validation_sign_accuracy"] <= 1.0 and metrics["epochs"] == 2
+    from lvla.train.pretrain import load_encoder
+
+    encoder = load_encoder(tiny_repo.path / "artifacts/models/stl_encoder.pt")
+    assert encoder.encode(["eventually[0:10](x >= 1.0)"], ("x", "y", "z")).shape == (1, 16)
     art = tiny_repo.path / "artifacts/curate"
     tables = {name: read_table(art / f"{name}.parquet", schema, "curate") for name, schema in
               (("groups", GROUPS_SCHEMA), ("demos", DEMOS_SCHEMA), ("pairs", PAIRS_SCHEMA),

@@ -1,0 +1,185 @@
+"""A small π0.5-shaped flow-matching VLA with an STL conditioning pathway.
+
+Prefix (bidirectional): patch tokens of the egocentric and room-view frames, instruction tokens
+(with the formula's text appended in the ``text`` variant), a state token when ``use_state``,
+then the N_spec specification tokens Z_φ = reshape(W_p E_STL(φ) + b_p) in the ``graph`` variant
+at the ``prefix`` location. The action expert (separate weights, adaRMS time conditioning)
+denoises a K-step chunk of absolute positions, attending to the prefix, which never attends to
+it; at the ``action_expert`` location the spec tokens join the expert's tokens instead.
+
+Inputs and outputs are normalised (see :mod:`lvla.models.processor`, which lives beside the
+model); actions are (B, K, 3). Contract as LeRobot / openpi:
+``forward(batch, reduction="mean"|"none", noise=None, time=None) -> (loss, logs)`` and
+``sample_actions(batch) -> (B, K, 3)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import torch
+from torch import nn
+
+from lvla.models.flow import euler, noisy_actions, sample_time, velocity_target
+from lvla.models.layers import JointLayer, LoRALinear, sinusoidal
+from lvla.models.stl_encoder import EncoderConfig, STLEncoder
+from lvla.models.vision import PatchEncoder
+
+STATE_DIM = 7  # x, y, z, yaw, vx, vy, vz
+ACTION_DIM = 3
+SPEC_MODULES = ("stl_encoder", "spec_projection")  # the STL pathway: fresh when loading an STL-blind base
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    """Every size and variant switch of the policy (params section ``policy``)."""
+
+    resolution: int = 64  # camera frames (px)
+    width: int = 128  # prefix transformer width
+    expert_width: int = 128  # action expert width
+    layers: int = 3  # joint layers (prefix and expert have the same depth, as in π0)
+    heads: int = 4
+    head_dim: int = 32
+    mlp_ratio: int = 4
+    chunk: int = 40  # K: actions per query (the paper executes 40 at 10 Hz)
+    inference_steps: int = 10  # Euler steps from t = 1 to 0
+    use_state: bool = True  # a state token in the prefix
+    spec_input: str = "graph"  # graph | text | none (STL-blind)
+    spec_location: str = "prefix"  # prefix | action_expert
+    n_spec: int = 4  # N_spec specification tokens
+    max_instruction_tokens: int = 32
+    max_formula_tokens: int = 160  # extra text tokens in the text variant
+    vocab_size: int = 128
+    lora_prefix_rank: int = 0  # 0: full fine-tuning of the prefix transformer
+    lora_prefix_alpha: float = 16.0
+    lora_expert_rank: int = 0  # 0: full fine-tuning of the action expert
+    lora_expert_alpha: float = 32.0
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+
+    def __post_init__(self) -> None:
+        if self.spec_input not in ("graph", "text", "none"):
+            raise ValueError(f"spec_input must be graph, text or none, got {self.spec_input!r}")
+        if self.spec_location not in ("prefix", "action_expert"):
+            raise ValueError(f"spec_location must be prefix or action_expert, got {self.spec_location!r}")
+
+    @property
+    def text_tokens(self) -> int:
+        return self.max_instruction_tokens + (self.max_formula_tokens if self.spec_input == "text" else 0)
+
+
+class Policy(nn.Module):
+    """π_θ(a_chunk | o, l, φ)."""
+
+    def __init__(self, cfg: PolicyConfig) -> None:
+        super().__init__()
+        self.cfg = cfg
+        self.vision = PatchEncoder(cfg.resolution, cfg.width)
+        self.token_embedding = nn.Embedding(cfg.vocab_size, cfg.width)
+        self.text_position = nn.Parameter(torch.randn(1, cfg.text_tokens, cfg.width) * 0.02)
+        self.state_projection = nn.Linear(STATE_DIM, cfg.width) if cfg.use_state else None
+        if cfg.spec_input == "graph":
+            spec_width = cfg.width if cfg.spec_location == "prefix" else cfg.expert_width
+            self.stl_encoder = STLEncoder(cfg.encoder)
+            self.spec_projection = nn.Linear(cfg.encoder.out_dim, cfg.n_spec * spec_width)
+        self.action_in = nn.Linear(ACTION_DIM, cfg.expert_width)
+        self.action_position = nn.Parameter(torch.randn(1, cfg.chunk, cfg.expert_width) * 0.02)
+        self.time_mlp = nn.Sequential(nn.Linear(cfg.expert_width, cfg.expert_width), nn.SiLU(),
+                                      nn.Linear(cfg.expert_width, cfg.expert_width))  # fmt: skip
+        self.layers = nn.ModuleList(
+            JointLayer(cfg.width, cfg.expert_width, cfg.heads, cfg.head_dim, cfg.mlp_ratio, cfg.lora_prefix_rank,
+                       cfg.lora_prefix_alpha, cfg.lora_expert_rank, cfg.lora_expert_alpha)
+            for _ in range(cfg.layers)
+        )  # fmt: skip
+        self.action_out = nn.Linear(cfg.expert_width, ACTION_DIM)
+
+    # -- conditioning -----------------------------------------------------------------------------
+    def spec_tokens(self, batch: dict[str, Any]) -> torch.Tensor | None:
+        """Z_φ (B, N_spec, width) in the graph variant, else None."""
+        if self.cfg.spec_input != "graph":
+            return None
+        embedding = self.stl_encoder(batch["spec_graph"])
+        return self.spec_projection(embedding).view(embedding.shape[0], self.cfg.n_spec, -1)
+
+    def prefix(self, batch: dict[str, Any], spec: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
+        """Prefix tokens (B, P, width) and their mask (B, P)."""
+        parts = [self.vision(batch["ego"], 0), self.vision(batch["room"], 1)]
+        text = self.token_embedding(batch["text_ids"]) + self.text_position[:, : batch["text_ids"].shape[1]]
+        parts.append(text)
+        if self.state_projection is not None:
+            parts.append(self.state_projection(batch["state"])[:, None])
+        if spec is not None and self.cfg.spec_location == "prefix":
+            parts.append(spec)
+        tokens = torch.cat(parts, dim=1)
+        mask = torch.ones(tokens.shape[:2], dtype=torch.bool)
+        n_image = parts[0].shape[1] + parts[1].shape[1]
+        mask[:, n_image : n_image + text.shape[1]] = batch["text_mask"]
+        return tokens, mask
+
+    def encode_prefix(self, batch: dict[str, Any]) -> dict[str, Any]:
+        """Everything the denoiser needs from an observation: per-layer prefix keys/values and mask."""
+        spec = self.spec_tokens(batch)
+        p, mask = self.prefix(batch, spec)
+        kv = []
+        for layer in self.layers:
+            p, k, v = layer.prefix_step(p, mask)
+            kv.append((k, v))
+        expert_spec = spec if self.cfg.spec_location == "action_expert" else None
+        return {"kv": kv, "mask": mask, "expert_spec": expert_spec}
+
+    # -- denoiser ---------------------------------------------------------------------------------
+    def velocity(self, cache: dict[str, Any], x_t: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """v_θ(x_t, t | o, l, φ): (B, K, 3)."""
+        a = self.action_in(x_t) + self.action_position
+        extra = cache["expert_spec"]
+        if extra is not None:
+            a = torch.cat([extra, a], dim=1)
+        cond = self.time_mlp(sinusoidal(t, self.cfg.expert_width))
+        for layer, (k, v) in zip(self.layers, cache["kv"], strict=True):
+            a = layer.expert_step(a, cond, k, v, cache["mask"])
+        return self.action_out(a[:, -self.cfg.chunk :])
+
+    def forward(
+        self,
+        batch: dict[str, Any],
+        reduction: str = "mean",
+        noise: torch.Tensor | None = None,
+        time: torch.Tensor | None = None,
+    ) -> tuple[torch.Tensor, dict[str, float]]:
+        """Flow-matching loss on ``batch["actions"]`` (B, K, 3); per sample (B,) with reduction="none"."""
+        actions = batch["actions"]
+        noise = torch.randn_like(actions) if noise is None else noise
+        time = sample_time(actions.shape[0]) if time is None else time
+        v = self.velocity(self.encode_prefix(batch), noisy_actions(actions, noise, time), time)
+        per_sample = (v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2))
+        loss = per_sample.mean() if reduction == "mean" else per_sample
+        return loss, {"flow_matching_loss": float(per_sample.mean().detach())}
+
+    @torch.no_grad()
+    def sample_actions(self, batch: dict[str, Any], noise: torch.Tensor | None = None) -> torch.Tensor:
+        """Chunks (B, K, 3) by Euler integration from noise, the prefix encoded once."""
+        cache = self.encode_prefix(batch)
+        b = batch["ego"].shape[0]
+        noise = torch.randn(b, self.cfg.chunk, ACTION_DIM) if noise is None else noise
+        return euler(lambda x, t: self.velocity(cache, x, t), noise, self.cfg.inference_steps)
+
+
+def set_trainable(policy: Policy) -> int:
+    """LoRA: freeze the base weights of adapted layers; everything else trains. Returns trainable parameters."""
+    for module in policy.modules():
+        if isinstance(module, LoRALinear):
+            for p in module.base.parameters():
+                p.requires_grad_(module.rank == 0)
+    return sum(p.numel() for p in policy.parameters() if p.requires_grad)
+
+
+def parameter_count(policy: Policy) -> int:
+    return sum(p.numel() for p in policy.parameters())
+
+
+def policy_config(policy: Any, encoder: Any, resolution: int, n_signals: int, **overrides: Any) -> PolicyConfig:
+    """A :class:`PolicyConfig` from the ``policy`` and ``encoder`` params sections (duck-typed), with overrides."""
+    fields = policy.model_dump() if hasattr(policy, "model_dump") else dict(policy)
+    enc = EncoderConfig(n_signals=n_signals, width=encoder.width, layers=encoder.layers, out_dim=encoder.out_dim,
+                        time_scale=encoder.time_scale, threshold_scale=encoder.threshold_scale)  # fmt: skip
+    return PolicyConfig(resolution=resolution, encoder=enc, **{**fields, **overrides})
