@@ -135,3 +135,36 @@ stages:
     metrics:
       - reports/metrics/pretrain_encoder.json:
           cache: false
+
+  train:
+    foreach: ${train.methods}
+    do:
+      cmd: python pipeline/train.py ${key}
+      deps:
+        - pipeline/train.py
+        - pipeline/_common.py
+        - artifacts/render
+        - artifacts/crate/trajectories.parquet
+        - artifacts/scenes/tasks.parquet
+        - artifacts/formulas/bank.parquet
+        - artifacts/curate/demos.parquet
+        - artifacts/curate/pairs.parquet
+        - ${item.init_artifact}
+        - ${item.encoder_artifact}
+        - src/lvla/models
+        - src/lvla/train
+        - src/lvla/stl
+      params:
+        - seed
+        - stl
+        - policy
+        - encoder
+        - render.resolution
+        - monitor.episode_steps
+        - train.common
+        - train.methods.${key}
+      outs:
+        - artifacts/models/${key}.pt
+      metrics:
+        - reports/metrics/train/${key}.json:
+            cache: false

@@ -155,3 +155,61 @@ policy:                      # the π0.5-shaped policy; frames at render.resolut
   lora_prefix_alpha: 16.0
   lora_expert_rank: 0
   lora_expert_alpha: 32.0
+
+train:                       # stages train@<method> (lvla.train.methods): one DVC foreach over `methods`
+  common:
+    batch_size: 32
+    lr: 0.0003
+    warmup: 50
+    weight_decay: 0.0001
+    grad_clip: 1.0
+    save_every: 200          # resumable state every this many steps
+    log_every: 10
+    smooth_beta: 10.0        # inverse temperature of the smooth robustness ρ̃
+    ipo_beta: 20.0           # β
+    ipo_margin: 1.0          # c
+    ipo_delta: 1.0           # δ'
+    anchor_weight: 1.0       # λ
+    windows: 4               # |W_i| windows per pair
+    pairs_per_step: 8
+    validation_pairs: 0.1    # fraction of P held out for the Δ > 0 check
+  methods:                   # *_artifact: the method's DVC dependencies (validated against init / encoder)
+    base:
+      {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
+       encoder: pretrained, steps: 1200, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet, encoder_artifact: artifacts/crate/trajectories.parquet}
+    stl_sft:
+      {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
+       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt}
+    smooth_1x:
+      {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
+       encoder: pretrained, steps: 600, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt}
+    smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
+      {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
+       encoder: pretrained, steps: 600, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt}
+    logic_vla:
+      {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
+       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet}
+    sft_random_encoder:
+      {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
+       encoder: random, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet}
+    prompt_sft:
+      {objective: flow_matching, data: d_plus, init: base, spec_input: text, spec_location: prefix,
+       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet}
+    prompt_logic_vla:
+      {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
+       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet}
+    action_expert_sft:
+      {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
+       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt}
+    action_expert_logic_vla:
+      {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
+       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet}

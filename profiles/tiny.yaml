@@ -46,3 +46,23 @@ curate:
     unseen_structure: 2
     initial_states: 2
     max_sat_fraction: 1.0
+train:
+  common:
+    batch_size: 4
+    warmup: 2
+    save_every: 3
+    log_every: 2
+    windows: 2
+    pairs_per_step: 2
+    validation_pairs: 0.3
+  methods:
+    base: {steps: 6}
+    stl_sft: {steps: 4}
+    smooth_1x: {steps: 4}
+    smooth_2x: {steps: 4}
+    logic_vla: {steps: 4}
+    sft_random_encoder: {steps: 4}
+    prompt_sft: {steps: 4}
+    prompt_logic_vla: {steps: 4}
+    action_expert_sft: {steps: 4}
+    action_expert_logic_vla: {steps: 4}

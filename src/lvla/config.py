@@ -312,6 +312,85 @@ class PolicySection(Section):
     lora_expert_alpha: float = Field(32.0, gt=0)
 
 
+ENCODER_ARTIFACT = "artifacts/models/stl_encoder.pt"
+DEMONSTRATIONS_ARTIFACT = "artifacts/crate/trajectories.parquet"
+
+
+class MethodSection(Section):
+    """One compared method (lvla.train.methods). The two *_artifact paths are its DVC dependencies and
+    must agree with ``init`` and ``encoder`` (checked): they let one foreach stage express the graph."""
+
+    objective: Literal["flow_matching", "smooth", "ipo"]
+    data: Literal["demonstrations", "d_plus", "pairs"]
+    init: str | None = None  # the method it starts from (None: from scratch)
+    spec_input: Literal["graph", "text", "none"] = "graph"
+    spec_location: Literal["prefix", "action_expert"] = "prefix"
+    encoder: Literal["pretrained", "random"] = "pretrained"
+    steps: int = Field(ge=1)
+    smooth_weight: float = Field(0.0, ge=0)  # λ_ρ (objective smooth)
+    init_artifact: str = DEMONSTRATIONS_ARTIFACT
+    encoder_artifact: str = DEMONSTRATIONS_ARTIFACT
+
+    @model_validator(mode="after")
+    def _consistent(self) -> MethodSection:
+        expected = f"artifacts/models/{self.init}.pt" if self.init else DEMONSTRATIONS_ARTIFACT
+        if self.init_artifact != expected:
+            raise ValueError(f"init_artifact: must be {expected!r} for init {self.init!r}, got {self.init_artifact!r}")
+        uses = self.spec_input == "graph" and self.encoder == "pretrained" and self.init is not None
+        wanted = ENCODER_ARTIFACT if uses and self.objective != "ipo" else DEMONSTRATIONS_ARTIFACT
+        if self.encoder_artifact != wanted:
+            raise ValueError(f"encoder_artifact: must be {wanted!r} for this method, got {self.encoder_artifact!r}")
+        if (self.objective == "ipo") != (self.data == "pairs"):
+            raise ValueError("data: the ipo objective trains on pairs, and only it does")
+        if self.objective == "smooth" and self.smooth_weight <= 0:
+            raise ValueError("smooth_weight: the smooth objective needs a positive λ_ρ")
+        if (self.init is None) != (self.data == "demonstrations" and self.spec_input == "none"):
+            raise ValueError("init: only the STL-blind base (data demonstrations, spec_input none) starts from scratch")
+        return self
+
+
+class TrainCommon(Section):
+    """Optimisation settings shared by every method (stages ``train@<method>``)."""
+
+    batch_size: int = Field(32, ge=1)
+    lr: float = Field(3e-4, gt=0)
+    warmup: int = Field(50, ge=1)
+    weight_decay: float = Field(1e-4, ge=0)
+    grad_clip: float = Field(1.0, gt=0)
+    save_every: int = Field(200, ge=1)  # resumable state every this many steps
+    log_every: int = Field(10, ge=1)
+    smooth_beta: float = Field(10.0, gt=0)  # inverse temperature of ρ̃
+    ipo_beta: float = Field(20.0, gt=0)  # β
+    ipo_margin: float = Field(1.0, ge=0)  # c
+    ipo_delta: float = Field(1.0, gt=0)  # δ'
+    anchor_weight: float = Field(1.0, ge=0)  # λ
+    windows: int = Field(4, ge=1)  # |W_i|
+    pairs_per_step: int = Field(8, ge=1)
+    validation_pairs: float = Field(0.1, ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
+
+
+class TrainSection(Section):
+    common: TrainCommon = TrainCommon()
+    methods: dict[str, MethodSection] = {}
+
+    @model_validator(mode="after")
+    def _graph(self) -> TrainSection:
+        for name, m in self.methods.items():
+            if m.init is not None and m.init not in self.methods:
+                raise ValueError(f"methods.{name}.init: unknown method {m.init!r}; known: {sorted(self.methods)}")
+            seen, at = {name}, m.init
+            while at is not None:
+                if at in seen:
+                    raise ValueError(f"methods.{name}.init: the init chain loops through {at!r}")
+                seen.add(at)
+                at = self.methods[at].init if at in self.methods else None
+            if m.objective == "ipo" and m.init in self.methods:
+                parent = self.methods[m.init]
+                if (parent.spec_input, parent.spec_location) != (m.spec_input, m.spec_location):
+                    raise ValueError(f"methods.{name}.spec_input: Stage 2 must keep the spec pathway of {m.init!r}")
+        return self
+
+
 class MonitorConfig(Section):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
@@ -337,6 +416,7 @@ class Params(Section):
     curate: CurateConfig = CurateConfig()
     encoder: EncoderSection = EncoderSection()
     policy: PolicySection = PolicySection()
+    train: TrainSection = TrainSection()
 
     @model_validator(mode="after")
     def _episodes_cover_formulas_and_flights(self) -> Params:

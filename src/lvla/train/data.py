@@ -1,0 +1,105 @@
+"""Training data of the post-training stages: rendered observations, action chunks, samples.
+
+An action chunk at decision step τ is the demonstration's next K positions, s_{τ+1..τ+K}
+(absolute positions, the paper's actions); a chunk reaching past the end holds the final rest
+state, as the monitor's episodes do. Observations exist at the rendered steps only (every
+``render.stride``), so every sample's τ is one of them.
+
+Sample sets:
+* behaviour cloning on all demonstrations D (``base``): every (trajectory, rendered step);
+* D⁺ (STL-SFT and friends): every (trajectory, formula, τ ∈ W_i) row of the curate stage;
+* P (IPO): pairs, whose windows are drawn at training time from the satisfying rollout's steps.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import torch
+
+from lvla.sim.frames import images_of
+
+
+@dataclass
+class Demonstrations:
+    """Everything a training step reads, indexed by trajectory id."""
+
+    positions: dict[int, np.ndarray]  # traj_id -> (n, 3)
+    instructions: dict[int, str]  # traj_id -> NL task text
+    frame_index: dict[tuple[int, int], int]  # (traj_id, step) -> row of the arrays below
+    ego: np.ndarray  # (F, R, R, 3) uint8
+    room: np.ndarray
+    states: np.ndarray  # (F, 7)
+    formulas: dict[int, str]  # formula_id -> text
+    chunk: int  # K
+    episode_steps: int  # samples per evaluated episode (the smooth term's trajectories)
+
+    def __post_init__(self) -> None:
+        self._steps: dict[int, list[int]] = {}
+        for t, s in sorted(self.frame_index):
+            self._steps.setdefault(t, []).append(s)
+
+    def steps_of(self, traj_id: int) -> list[int]:
+        """Rendered decision steps of a trajectory, ascending."""
+        return self._steps[traj_id]
+
+    def chunk_at(self, traj_id: int, step: int) -> np.ndarray:
+        """(K, 3): positions after ``step``, the final state held past the end."""
+        pos = self.positions[traj_id]
+        idx = np.minimum(np.arange(step + 1, step + 1 + self.chunk), len(pos) - 1)
+        return pos[idx]
+
+    def episode(self, traj_id: int) -> np.ndarray:
+        """(episode_steps, 3): the demonstration held at its last sample (what ρ was computed on)."""
+        pos = self.positions[traj_id]
+        idx = np.minimum(np.arange(self.episode_steps), len(pos) - 1)
+        return pos[idx]
+
+    def observations(self, traj_ids: Sequence[int], steps: Sequence[int]) -> tuple[np.ndarray, ...]:
+        """Ego frames, room frames, states for (traj_id, step) pairs."""
+        rows = np.array([self.frame_index[(int(t), int(s))] for t, s in zip(traj_ids, steps, strict=True)])
+        return self.ego[rows], self.room[rows], self.states[rows]
+
+
+def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], int], np.ndarray, np.ndarray, np.ndarray]:
+    """All render shards: ((traj, step) -> row, ego (F, R, R, 3), room, states (F, 7))."""
+    ego, room, states, index = [], [], [], {}
+    for path in sorted(folder.glob("frames-*.parquet")):
+        table = pq.read_table(path)
+        images = images_of(table, resolution)
+        cameras = np.asarray(table.column("camera").to_pylist())
+        keys = list(zip(table.column("traj_id").to_pylist(), table.column("step").to_pylist(), strict=True))
+        state = table.column("state").combine_chunks().values.to_numpy().reshape(-1, 7)
+        for camera, out in (("ego", ego), ("room", room)):
+            out.append(images[cameras == camera])
+        states.append(state[cameras == "ego"])
+        for key in (k for k, c in zip(keys, cameras, strict=True) if c == "ego"):
+            index[key] = len(index)
+    if not index:
+        raise FileNotFoundError(f"no frames-*.parquet in {folder}: run `dvc repro render`")
+    return index, np.concatenate(ego), np.concatenate(room), np.concatenate(states)
+
+
+def bc_samples(demos: Demonstrations) -> np.ndarray:
+    """(N, 2) int: every (traj_id, rendered step) of D."""
+    return np.array(sorted(demos.frame_index), dtype=np.int64)
+
+
+def sft_samples(rows: Sequence[tuple[int, int, Sequence[int]]], demos: Demonstrations) -> np.ndarray:
+    """(N, 3) int: (traj_id, step, formula_id) for every D⁺ row and window start with rendered frames."""
+    out = [(t, int(s), f) for t, f, starts in rows for s in starts if (t, int(s)) in demos.frame_index]
+    return np.array(out, dtype=np.int64).reshape(-1, 3)
+
+
+def pair_windows(pos_steps: Sequence[int], n_windows: int, generator: torch.Generator) -> list[int]:
+    """W_i: ``n_windows`` of the satisfying rollout's rendered steps, without replacement when possible."""
+    steps = list(pos_steps)
+    if len(steps) >= n_windows:
+        picks = torch.randperm(len(steps), generator=generator)[:n_windows]
+    else:
+        picks = torch.randint(len(steps), (n_windows,), generator=generator)
+    return sorted(steps[int(i)] for i in picks)

@@ -1,0 +1,102 @@
+"""The shared training loop: AdamW with warm-up and cosine decay, gradient clipping, logging, resuming.
+
+Every ``log_every`` steps the loop logs each loss term, the learning rate, the gradient norm and
+samples per second to the tracker; a tqdm bar shows the current loss. Every ``save_every`` steps it
+writes its whole state (model, optimiser, schedule, the step's random generator, the step) atomically
+to ``state_path``; a killed run restarted with the same fingerprint continues from there and gives
+the same result as an uninterrupted one. A state with another fingerprint (other params or code
+inputs) is ignored: the run restarts cleanly. The state file is deleted when the run finishes.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import torch
+from tqdm import tqdm
+
+from lvla.artifacts import load_checkpoint, save_checkpoint
+from lvla.tracking import Tracker
+
+StepFn = Callable[[torch.Generator], tuple[torch.Tensor, dict[str, float], int]]
+
+
+@dataclass(frozen=True)
+class LoopSettings:
+    steps: int
+    lr: float = 3e-4
+    warmup: int = 50
+    weight_decay: float = 1e-4
+    grad_clip: float = 1.0
+    save_every: int = 200
+    log_every: int = 10
+
+
+def lr_factor(step: int, settings: LoopSettings) -> float:
+    """Linear warm-up to 1, then cosine decay to 0.1 at the last step."""
+    if step < settings.warmup:
+        return (step + 1) / settings.warmup
+    progress = (step - settings.warmup) / max(1, settings.steps - settings.warmup)
+    return 0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress)))
+
+
+def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopSettings, tracker: Tracker, seed: int,
+               state_path: Path, fingerprint: str, desc: str) -> dict[str, float]:  # fmt: skip
+    """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values."""
+    params = [p for p in model.parameters() if p.requires_grad]
+    optimizer = torch.optim.AdamW(params, lr=settings.lr, weight_decay=settings.weight_decay)
+    schedule = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda s: lr_factor(s, settings))
+    generator = torch.Generator().manual_seed(seed)
+    start = _resume(state_path, fingerprint, model, optimizer, schedule, generator)
+    last: dict[str, float] = {}
+    bar = tqdm(range(start, settings.steps), desc=desc, file=sys.stderr, initial=start, total=settings.steps,
+               disable=os.environ.get("LVLA_PROGRESS") == "0")  # fmt: skip
+    clock, seen = time.perf_counter(), 0
+    for step in bar:
+        loss, logs, samples = step_fn(generator)
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        grad_norm = float(torch.nn.utils.clip_grad_norm_(params, settings.grad_clip))
+        optimizer.step()
+        schedule.step()
+        seen += samples
+        if (step + 1) % settings.log_every == 0 or step + 1 == settings.steps:
+            rate = seen / max(time.perf_counter() - clock, 1e-9)
+            last = {"loss": float(loss.detach()), **logs, "lr": schedule.get_last_lr()[0], "grad_norm": grad_norm,
+                    "samples_per_s": rate}  # fmt: skip
+            tracker.log_metrics(last, step=step + 1)
+            bar.set_postfix(loss=f"{last['loss']:.4f}")
+            clock, seen = time.perf_counter(), 0
+        if (step + 1) % settings.save_every == 0 and step + 1 < settings.steps:
+            _save(state_path, fingerprint, step + 1, model, optimizer, schedule, generator)
+    state_path.unlink(missing_ok=True)
+    return last
+
+
+def _save(path: Path, fingerprint: str, step: int, model, optimizer, schedule, generator) -> None:  # noqa: ANN001
+    state = {"fingerprint": fingerprint, "step": step, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
+             "schedule": schedule.state_dict(), "generator": generator.get_state()}  # fmt: skip
+    save_checkpoint(state, path)
+
+
+def _resume(path: Path, fingerprint: str, model, optimizer, schedule, generator) -> int:  # noqa: ANN001
+    """The step to start from: a saved state with this fingerprint, else 0 (a stale state is discarded)."""
+    if not path.is_file():
+        return 0
+    state = load_checkpoint(path, "train")
+    if state.get("fingerprint") != fingerprint:
+        print(f"{path}: saved state is from other params or inputs; starting over", file=sys.stderr)
+        path.unlink()
+        return 0
+    model.load_state_dict(state["model"])
+    optimizer.load_state_dict(state["optimizer"])
+    schedule.load_state_dict(state["schedule"])
+    generator.set_state(state["generator"])
+    print(f"{path}: resuming at step {state['step']}", file=sys.stderr)
+    return int(state["step"])

@@ -1,0 +1,74 @@
+"""The compared methods and their ablations, and how each one's policy is initialised.
+
+* ``base``: STL-blind (spec input none), trained from scratch on all demonstrations D by flow matching
+  (our stand-in for the paper's π0.5 fine-tuned on D); it fits the normalisation every method inherits.
+  It trains all weights (LoRA ranks apply to post-training only: adapters on random weights are moot).
+* STL-SFT family (``stl_sft``, ``sft_random_encoder``, ``prompt_sft``, ``action_expert_sft``): from
+  ``base``, with the pre-trained STL encoder (or a random one, or the formula as text), a fresh spec
+  projection, flow matching on D⁺; encoder and policy are trained jointly.
+* smooth robust semantics (``smooth_1x``, ``smooth_2x``): as STL-SFT plus λ_ρ · (−ρ̃).
+* Stage 2 (``logic_vla``, ``prompt_logic_vla``, ``action_expert_logic_vla``): from the matching SFT
+  method, trajectory-level IPO with the preferred-rollout anchor against a frozen copy of it.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import torch
+
+from lvla.models.checkpoint import load_base_weights, load_policy
+from lvla.models.policy import Policy, PolicyConfig, set_trainable
+from lvla.models.processor import Normalizer
+from lvla.train.pretrain import load_encoder
+
+OBJECTIVES = ("flow_matching", "smooth", "ipo")
+DATA = ("demonstrations", "d_plus", "pairs")
+
+
+@dataclass(frozen=True)
+class MethodSpec:
+    """One row of the methods table (params ``train.methods.<name>``)."""
+
+    name: str
+    objective: str  # flow_matching | smooth | ipo
+    data: str  # demonstrations | d_plus | pairs
+    init: str | None  # the method whose checkpoint this one starts from (None: from scratch)
+    spec_input: str  # graph | text | none
+    spec_location: str  # prefix | action_expert
+    encoder: str  # pretrained | random (graph variants)
+    steps: int
+    smooth_weight: float = 0.0  # λ_ρ
+
+
+def method_config(spec: MethodSpec, policy: PolicyConfig) -> PolicyConfig:
+    """The policy config of a method: the policy section with the method's variant switches."""
+    cfg = replace(policy, spec_input=spec.spec_input, spec_location=spec.spec_location)
+    return replace(cfg, lora_prefix_rank=0, lora_expert_rank=0) if spec.init is None else cfg
+
+
+def build_policy(
+    spec: MethodSpec, cfg: PolicyConfig, models: Path, seed: int
+) -> tuple[Policy, Normalizer | None, Policy | None]:
+    """(policy to train, inherited normalisation or None for base, frozen reference for Stage 2 or None)."""
+    torch.manual_seed(seed)
+    policy = Policy(cfg)
+    if spec.init is None:
+        return policy, None, None
+    init, normalizer, _ = load_policy(models / f"{spec.init}.pt", f"train@{spec.init}")
+    if spec.objective == "ipo":
+        if init.cfg != cfg:
+            raise ValueError(f"{spec.name} must start from a method of the same config; {spec.init} differs")
+        reference = copy.deepcopy(init).eval()
+        for p in reference.parameters():
+            p.requires_grad_(False)
+        set_trainable(init)
+        return init, normalizer, reference
+    load_base_weights(policy, init.state_dict())
+    if cfg.spec_input == "graph" and spec.encoder == "pretrained":
+        encoder = load_encoder(models / "stl_encoder.pt", expected_cfg=cfg.encoder)
+        policy.stl_encoder.load_state_dict(encoder.state_dict())
+    set_trainable(policy)
+    return policy, normalizer, None

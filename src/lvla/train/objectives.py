@@ -1,0 +1,157 @@
+"""One optimisation step of each post-training method: sample a batch, return (loss, logs, samples).
+
+Every random draw (batch rows, flow noise ε, flow time, IPO windows) comes from the step's
+``torch.Generator``, which the loop seeds and checkpoints, so a run is reproducible and a
+resumed run continues the same stream.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+
+from lvla.models.flow import noisy_actions, sample_time, velocity_target
+from lvla.models.policy import Policy
+from lvla.models.processor import Processor
+from lvla.train.data import Demonstrations, pair_windows
+from lvla.train.losses import ipo_objective, one_step_actions, smooth_robustness_pairs, spliced_episodes
+
+
+@dataclass(frozen=True)
+class ObjectiveSettings:
+    """Batch sizes and the loss weights of the methods."""
+
+    batch_size: int = 32
+    smooth_weight: float = 0.0  # λ_ρ (smooth methods)
+    smooth_beta: float = 10.0  # inverse temperature of ρ̃
+    ipo_beta: float = 20.0  # β
+    ipo_margin: float = 1.0  # c
+    ipo_delta: float = 1.0  # δ'
+    anchor_weight: float = 1.0  # λ
+    windows: int = 4  # |W_i|
+    pairs_per_step: int = 8
+
+
+def _batch(processor: Processor, demos: Demonstrations, traj: np.ndarray, steps: np.ndarray,
+           formulas: list[str] | None, device: torch.device) -> dict[str, Any]:  # fmt: skip
+    ego, room, states = demos.observations(traj, steps)
+    instructions = [demos.instructions[int(t)] for t in traj]
+    batch = processor.observations(ego, room, instructions, formulas, states)
+    chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(traj, steps, strict=True)])
+    batch["actions"] = processor.normalizer.actions(chunks)
+    return {k: v.to(device) for k, v in batch.items()}
+
+
+def _noise(shape: tuple[int, ...], generator: torch.Generator) -> torch.Tensor:
+    return torch.randn(shape, generator=generator)
+
+
+def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
+                       s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+    """Conditional flow matching on sampled (traj, step[, formula]) rows."""
+    rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
+    formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
+    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device)
+    noise = _noise(tuple(batch["actions"].shape), generator).to(device)
+    loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
+    return loss, logs, len(rows)
+
+
+def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
+                s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+    """L_FM + λ_ρ·(−ρ̃(ŝ, φ)), ŝ the one-step denoised chunk spliced into the demonstration."""
+    rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
+    formulas = [demos.formulas[int(f)] for f in rows[:, 2]]
+    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device)
+    actions = batch["actions"]
+    noise, time = _noise(tuple(actions.shape), generator).to(device), sample_time(len(rows), generator).to(device)
+    x_t = noisy_actions(actions, noise, time)
+    v = policy.velocity(policy.encode_prefix(batch), x_t, time)
+    fm = (v - velocity_target(actions, noise)).pow(2).mean()
+    norm = processor.normalizer
+    metres = one_step_actions(x_t, v, time) * torch.tensor(norm.action_std, device=device) + torch.tensor(
+        norm.action_mean, device=device
+    )
+    episodes = torch.as_tensor(
+        np.stack([demos.episode(int(t)) for t in rows[:, 0]]), dtype=torch.float32, device=device
+    )
+    rho = smooth_robustness_pairs(formulas, spliced_episodes(episodes, metres, rows[:, 1]), s.smooth_beta)
+    loss = fm + s.smooth_weight * (-rho.mean())
+    return loss, {"flow_matching_loss": float(fm.detach()), "smooth_rho": float(rho.mean().detach())}, len(rows)
+
+
+def trajectory_losses(policy: Policy, batch: dict[str, Any], actions: torch.Tensor, noise: torch.Tensor,
+                      time: torch.Tensor, pairs: int, windows: int) -> torch.Tensor:  # fmt: skip
+    """ℓ̄ per pair (P,): the flow-matching loss of ``actions`` averaged over each pair's windows."""
+    per_sample, _ = policy({**batch, "actions": actions}, reduction="none", noise=noise, time=time)
+    return per_sample.view(pairs, windows).mean(dim=1)
+
+
+def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s: ObjectiveSettings,
+               generator: torch.Generator, device: torch.device):  # fmt: skip
+    """Contexts ξ_{i,τ} = (o⁺_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated."""
+    pos_traj, steps, formulas, neg_traj = [], [], [], []
+    for pos, neg, formula in pairs:
+        for step in pair_windows(demos.steps_of(int(pos)), s.windows, generator):
+            pos_traj.append(int(pos)), steps.append(step), neg_traj.append(int(neg))
+            formulas.append(demos.formulas[int(formula)])
+    batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)
+    negative = np.stack([demos.chunk_at(t, st) for t, st in zip(neg_traj, steps, strict=True)])
+    a_neg = processor.normalizer.actions(negative).to(device)
+    eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(s.windows, dim=0).to(device)
+    gamma = sample_time(len(pairs), generator).repeat_interleave(s.windows).to(device)
+    return batch, batch["actions"], a_neg, eps, gamma
+
+
+def ipo_step(policy: Policy, reference: Policy, processor: Processor, demos: Demonstrations, pairs: np.ndarray,
+             s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+    """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs."""
+    picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
+    batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
+    p, w = len(picked), s.windows
+    cur_pos = trajectory_losses(policy, batch, a_pos, eps, gamma, p, w)
+    cur_neg = trajectory_losses(policy, batch, a_neg, eps, gamma, p, w)
+    with torch.no_grad():
+        ref_pos = trajectory_losses(reference, batch, a_pos, eps, gamma, p, w)
+        ref_neg = trajectory_losses(reference, batch, a_neg, eps, gamma, p, w)
+    loss, terms = ipo_objective(cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta,
+                                s.anchor_weight)  # fmt: skip
+    logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
+    return loss, logs, 2 * p * w
+
+
+@torch.no_grad()
+def preference_fractions(
+    policy: Policy,
+    reference: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    pairs: np.ndarray,
+    s: ObjectiveSettings,
+    seed: int,
+    device: torch.device,
+) -> dict[str, float]:
+    """On ``pairs``, under fixed windows and noise (the same draws for every call with this seed):
+
+    * ``delta_positive``: fraction with Δ_i > 0 (the current policy moved towards p⁺ relative to the reference);
+    * ``prefers_satisfying`` / ``reference_prefers_satisfying``: fraction with ℓ̄⁺ < ℓ̄⁻, the policy (or the
+      reference) fitting the satisfying rollout better than the violating one. Before Stage 2 the current
+      policy is the reference, so Δ is 0 and the two preference fractions agree.
+    """
+    if len(pairs) == 0:
+        return {}
+    generator = torch.Generator().manual_seed(seed)
+    gaps, cur, ref = [], [], []
+    for start in range(0, len(pairs), s.pairs_per_step):
+        chunk = pairs[start : start + s.pairs_per_step]
+        batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, chunk, s, generator, device)
+        cp, cn, rp, rn = (trajectory_losses(m, batch, a, eps, gamma, len(chunk), s.windows)
+                          for m in (policy, reference) for a in (a_pos, a_neg))  # fmt: skip
+        gaps.append(s.ipo_beta * ((rp - cp) - (rn - cn)) > 0)
+        cur.append(cp < cn)
+        ref.append(rp < rn)
+    frac = lambda xs: float(torch.cat(xs).float().mean())  # noqa: E731
+    return {"delta_positive": frac(gaps), "prefers_satisfying": frac(cur), "reference_prefers_satisfying": frac(ref)}

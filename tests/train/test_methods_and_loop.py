@@ -1,0 +1,102 @@
+"""Initialisation of each method from its parent, and the resumable loop."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from lvla.models.checkpoint import save_policy
+from lvla.models.policy import Policy
+from lvla.models.processor import Processor
+from lvla.tracking import NullTracker
+from lvla.train.data import bc_samples
+from lvla.train.loop import LoopSettings, lr_factor, train_loop
+from lvla.train.methods import MethodSpec, build_policy, method_config
+from lvla.train.objectives import ObjectiveSettings, flow_matching_step
+from lvla.train.pretrain import save_encoder
+from tests.train.toy import NORM, config, demonstrations
+
+SFT = MethodSpec("stl_sft", "flow_matching", "d_plus", "base", "graph", "prefix", "pretrained", 3)
+LOGIC = MethodSpec("logic_vla", "ipo", "pairs", "stl_sft", "graph", "prefix", "pretrained", 3)
+
+
+def test_base_into_stl_sft_keeps_every_shared_weight_and_loads_the_encoder(tmp_path):
+    torch.manual_seed(0)
+    base = Policy(config(spec_input="none"))
+    save_policy(tmp_path / "base.pt", base, NORM)
+    cfg = method_config(SFT, config())
+    encoder_src = Policy(cfg).stl_encoder
+    save_encoder(encoder_src, cfg.encoder, ("x", "y", "z"), tmp_path / "stl_encoder.pt")
+    policy, normalizer, reference = build_policy(SFT, cfg, tmp_path, seed=5)
+    assert normalizer == NORM and reference is None
+    own = policy.state_dict()
+    for key, value in base.state_dict().items():
+        assert torch.equal(own[key], value), key
+    for key, value in encoder_src.state_dict().items():
+        assert torch.equal(own[f"stl_encoder.{key}"], value)
+
+
+def test_stage_two_starts_from_its_parent_with_a_frozen_copy(tmp_path):
+    cfg = method_config(LOGIC, config())
+    parent = Policy(cfg)
+    save_policy(tmp_path / "stl_sft.pt", parent, NORM)
+    policy, _, reference = build_policy(LOGIC, cfg, tmp_path, seed=1)
+    for key, value in parent.state_dict().items():
+        assert torch.equal(policy.state_dict()[key], value) and torch.equal(reference.state_dict()[key], value)
+    assert not any(p.requires_grad for p in reference.parameters())
+    with pytest.raises(ValueError, match="same config"):
+        build_policy(LOGIC, method_config(LOGIC, config(n_spec=2)), tmp_path, seed=1)
+
+
+def test_lr_schedule():
+    s = LoopSettings(steps=100, warmup=10)
+    assert lr_factor(0, s) == pytest.approx(0.1) and lr_factor(9, s) == pytest.approx(1.0)
+    assert lr_factor(99, s) == pytest.approx(0.1, abs=0.01) and lr_factor(50, s) < lr_factor(20, s)
+
+
+def _run(tmp_path, steps, crash_at=None):
+    demos, cfg = demonstrations(), config(spec_input="none")
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    processor, samples, s = Processor(cfg, NORM), bc_samples(demos), ObjectiveSettings(batch_size=4)
+    count = {"n": 0}
+
+    def step(generator):
+        count["n"] += 1
+        if crash_at is not None and count["n"] == crash_at:
+            raise KeyboardInterrupt("killed")
+        return flow_matching_step(policy, processor, demos, samples, s, generator, torch.device("cpu"))
+
+    settings = LoopSettings(steps, lr=1e-3, warmup=2, save_every=3, log_every=1)
+    train_loop(policy, step, settings, NullTracker(), 0, tmp_path / "state.pt", "fp", "t")
+    return policy
+
+
+def test_a_killed_run_resumes_and_ends_where_an_uninterrupted_one_does(tmp_path):
+    straight = _run(tmp_path / "a", 8)
+    with pytest.raises(KeyboardInterrupt):
+        _run(tmp_path / "b", 8, crash_at=5)  # killed after the state at step 3 was saved
+    assert (tmp_path / "b" / "state.pt").is_file()
+    resumed = _run(tmp_path / "b", 8)
+    assert not (tmp_path / "b" / "state.pt").exists()
+    for key, value in straight.state_dict().items():
+        assert torch.equal(resumed.state_dict()[key], value), key
+
+
+def test_a_state_from_other_inputs_is_ignored(tmp_path, capsys):
+    with pytest.raises(KeyboardInterrupt):
+        _run(tmp_path, 8, crash_at=5)
+    demos, cfg = demonstrations(), config(spec_input="none")
+    policy = Policy(cfg)
+    processor, samples = Processor(cfg, NORM), bc_samples(demos)
+    calls = []
+
+    def step(generator):
+        calls.append(1)
+        return flow_matching_step(policy, processor, demos, samples, ObjectiveSettings(batch_size=4), generator,
+                                  torch.device("cpu"))  # fmt: skip
+
+    train_loop(policy, step, LoopSettings(4, warmup=1), NullTracker(), 0, tmp_path / "state.pt", "other", "t")
+    assert len(calls) == 4 and "starting over" in capsys.readouterr().err
+    assert np.isfinite(sum(p.sum().item() for p in policy.parameters()))

@@ -1,0 +1,149 @@
+"""Each method's step on the toy data: shared (γ, ε), gradients, and the loss falls."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from lvla.models.policy import Policy
+from lvla.models.processor import Processor
+from lvla.tracking import NullTracker
+from lvla.train.data import bc_samples, sft_samples
+from lvla.train.loop import LoopSettings, train_loop
+from lvla.train.objectives import (
+    ObjectiveSettings,
+    flow_matching_step,
+    ipo_step,
+    pair_batch,
+    preference_fractions,
+    smooth_step,
+    trajectory_losses,
+)
+from tests.train.toy import NORM, config, demonstrations
+
+DEVICE = torch.device("cpu")
+PAIRS = np.array([[1, 0, 0], [3, 2, 0], [5, 4, 1]])  # (p+, p-, formula)
+
+
+def _sft_samples(demos):
+    return sft_samples([(t, t % 2, [0, 10, 20]) for t in range(6)], demos)
+
+
+def test_pairs_share_gamma_and_epsilon_across_windows_and_models():
+    demos, cfg = demonstrations(), config()
+    s = ObjectiveSettings(windows=3, pairs_per_step=3)
+    generator = torch.Generator().manual_seed(0)
+    batch, a_pos, a_neg, eps, gamma = pair_batch(Processor(cfg, NORM), demos, PAIRS, s, generator, DEVICE)
+    assert eps.shape == (9, cfg.chunk, 3) and gamma.shape == (9,)
+    for i in range(3):
+        block = slice(3 * i, 3 * i + 3)
+        assert (eps[block] == eps[3 * i]).all() and (gamma[block] == gamma[3 * i]).all()
+    assert not torch.equal(eps[0], eps[3])
+    seen = []
+
+    class Recorder(torch.nn.Module):
+        def forward(self, batch, reduction="mean", noise=None, time=None):
+            seen.append((noise, time))
+            return torch.zeros(noise.shape[0]), {}
+
+    for model in (Recorder(), Recorder()):  # current and reference, both actions
+        for actions in (a_pos, a_neg):
+            trajectory_losses(model, batch, actions, eps, gamma, 3, 3)
+    assert all(n is eps and t is gamma for n, t in seen) and len(seen) == 4
+    # every window's context comes from the satisfying rollout: its frames, its state
+    np.testing.assert_array_equal(
+        batch["ego"][:3].numpy()[:, 0, 0], demos.ego[[demos.frame_index[(1, s)] for s in (0, 10, 20)], 0, 0]
+    )
+
+
+def test_smooth_term_gradient_reaches_the_policy():
+    demos, cfg = demonstrations(), config()
+    grads = {}
+    for weight in (0.0, 1.0):
+        torch.manual_seed(0)
+        policy = Policy(cfg)
+        s = ObjectiveSettings(batch_size=4, smooth_weight=weight)
+        generator = torch.Generator().manual_seed(1)
+        loss, logs, _ = smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, generator, DEVICE)
+        loss.backward()
+        grads[weight] = policy.action_out.weight.grad.clone()
+        assert "smooth_rho" in logs
+    assert not torch.allclose(grads[0.0], grads[1.0])  # -ρ̃ moves the action head
+
+
+def _train(step, policy, steps=60):
+    losses = []
+
+    def recording(generator):
+        loss, logs, n = step(generator)
+        losses.append(loss.item())
+        return loss, logs, n
+
+    train_loop(policy, recording, LoopSettings(steps, lr=3e-3, warmup=2, save_every=10**6, log_every=10),
+               NullTracker(), 0, state_path=_tmp_state(), fingerprint="x", desc="test")  # fmt: skip
+    return np.mean(losses[:5]), np.mean(losses[-5:])
+
+
+def _tmp_state():
+    import tempfile
+    from pathlib import Path
+
+    return Path(tempfile.mkdtemp()) / "state.pt"
+
+
+@pytest.mark.parametrize(("spec", "location"), [("none", "prefix"), ("graph", "prefix"), ("text", "prefix"),
+                                                ("graph", "action_expert")])  # fmt: skip
+def test_flow_matching_methods_lower_their_loss(spec, location):
+    demos, cfg = demonstrations(), config(spec_input=spec, spec_location=location)
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    samples = bc_samples(demos) if spec == "none" else _sft_samples(demos)
+    s = ObjectiveSettings(batch_size=8)
+    first, last = _train(
+        lambda g: flow_matching_step(policy, Processor(cfg, NORM), demos, samples, s, g, DEVICE), policy
+    )
+    assert last < 0.7 * first
+
+
+def test_smooth_method_lowers_its_loss():
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    s = ObjectiveSettings(batch_size=8, smooth_weight=0.5)
+    first, last = _train(lambda g: smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, g, DEVICE),
+                         policy)  # fmt: skip
+    assert last < first
+
+
+def test_ipo_lowers_its_loss_and_moves_delta_up():
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    reference = Policy(cfg)
+    reference.load_state_dict(policy.state_dict())
+    for p in reference.parameters():
+        p.requires_grad_(False)
+    s = ObjectiveSettings(windows=2, pairs_per_step=3, ipo_beta=5.0, ipo_margin=1.0)
+    processor = Processor(cfg, NORM)
+    before = preference_fractions(policy, reference, processor, demos, PAIRS, s, 7, DEVICE)
+    assert before["delta_positive"] == 0.0  # Δ = 0 while the policy is its reference
+    first, last = _train(lambda g: ipo_step(policy, reference, processor, demos, PAIRS, s, g, DEVICE), policy, 40)
+    assert last < first
+    after = preference_fractions(policy, reference, processor, demos, PAIRS, s, 7, DEVICE)
+    assert after["delta_positive"] > 0.5 and after["prefers_satisfying"] >= before["prefers_satisfying"]
+
+
+def test_steps_are_reproducible_from_the_generator():
+    demos, cfg = demonstrations(), config(spec_input="none")
+    out = []
+    for _ in range(2):
+        torch.manual_seed(0)
+        policy = Policy(cfg)
+        generator = torch.Generator().manual_seed(3)
+        processor = Processor(cfg, NORM)
+        loss, _, _ = flow_matching_step(
+            policy, processor, demos, bc_samples(demos), ObjectiveSettings(), generator, DEVICE
+        )
+        out.append(loss.item())
+    assert out[0] == out[1]
