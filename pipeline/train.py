@@ -20,12 +20,12 @@ from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
 from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
 from lvla.models.checkpoint import save_policy
 from lvla.models.policy import policy_config
-from lvla.models.processor import Normalizer, Processor
+from lvla.models.processor import Processor
 from lvla.scenes import TASKS_SCHEMA
 from lvla.seeds import derive_seed
 from lvla.stl.bank import BANK_SCHEMA
 from lvla.tracking import params_hash
-from lvla.train.data import Demonstrations, bc_samples, load_frames, sft_samples
+from lvla.train.data import Demonstrations, bc_samples, fit_normalizer, load_frames, sft_samples
 from lvla.train.loop import LoopSettings, train_loop
 from lvla.train.methods import MethodSpec, build_policy, method_config
 from lvla.train.objectives import ObjectiveSettings, flow_matching_step, ipo_step, preference_fractions, smooth_step
@@ -80,7 +80,7 @@ def train(method: str, params: config.Params, tracker: Any) -> str:
     demos = _demonstrations(params, cfg.chunk)
     policy, normalizer, reference = build_policy(spec, cfg, MODELS, seed)
     if normalizer is None:  # base: statistics of all demonstrations
-        normalizer = Normalizer.fit(np.concatenate(list(demos.positions.values())), demos.states)
+        normalizer = fit_normalizer(demos)
     policy.to(device)
     processor = Processor(cfg, normalizer, params.stl.signals)
     o = ObjectiveSettings(common.batch_size, m.smooth_weight, common.smooth_beta, common.ipo_beta, common.ipo_margin,
@@ -93,7 +93,9 @@ def train(method: str, params: config.Params, tracker: Any) -> str:
                        _fingerprint(params, method), f"train@{method}")  # fmt: skip
     metrics = {**final, "wall_time_s": time.perf_counter() - started, "steps": m.steps, **extra.get("before", {})}
     if reference is not None:
-        after = preference_fractions(policy, reference, processor, demos, extra["held_out"], o, seed, device)
+        # The same draws as the "before" check, so before/after differ only by the trained weights.
+        after = preference_fractions(policy, reference, processor, demos, extra["held_out"], o, extra["check_seed"],
+                                     device)  # fmt: skip
         metrics |= {f"held_out_{k}_after": v for k, v in after.items()}
     save_policy(MODELS / f"{method}.pt", policy.cpu(), normalizer, extra={"method": asdict(spec)})
     write_json(metrics, Path("reports/metrics/train") / f"{method}.json")
@@ -110,7 +112,7 @@ def _step_fn(spec, policy, reference, processor, demos, params, o, device):  # n
             raise config.ParamsError("train: no training pairs; lower train.common.validation_pairs")
         seed = derive_seed(params.seed, "train", "held_out_check")
         before = preference_fractions(policy, reference, processor, demos, held, o, seed, device)
-        extra = {"held_out": held, "before": {f"held_out_{k}_before": v for k, v in before.items()}}
+        extra = {"held_out": held, "check_seed": seed, "before": {f"held_out_{k}_before": v for k, v in before.items()}}
         return partial(ipo_step, policy, reference, processor, demos, pairs, o, device=device), extra
     if spec.data == "demonstrations":
         samples = bc_samples(demos)

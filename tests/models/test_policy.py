@@ -19,7 +19,7 @@ from lvla.models.stl_encoder import EncoderConfig
 SMALL = PolicyConfig(resolution=32, width=32, expert_width=32, layers=2, heads=2, head_dim=16, chunk=8,
                      inference_steps=4, max_instruction_tokens=24, max_formula_tokens=48,
                      encoder=EncoderConfig(width=16, layers=2, out_dim=16))  # fmt: skip
-NORM = Normalizer((5.0, 4.0, 1.5), (2.0, 2.0, 0.5), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
+NORM = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
 F1 = "(eventually[0:40](z >= 1.25)) and (always[0:30](x <= 8.5))"
 F2 = "(eventually[0:40](z >= 2.25)) and (always[0:30](x <= 8.5))"
 VARIANTS = [("graph", "prefix"), ("graph", "action_expert"), ("text", "prefix"), ("none", "prefix")]

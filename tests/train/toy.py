@@ -15,7 +15,7 @@ CFG = PolicyConfig(resolution=16, width=16, expert_width=16, layers=1, heads=2, 
                    inference_steps=2, max_instruction_tokens=16, max_formula_tokens=48,
                    encoder=EncoderConfig(width=8, layers=1, out_dim=8))  # fmt: skip
 FORMULAS = {0: "eventually[0:20](x >= 2.0)", 1: "always[0:30](z <= 1.5)"}
-NORM = Normalizer((1.5, 1.0, 1.0), (1.0, 1.0, 0.5), (1.5, 1.0, 1.0, 0, 0, 0, 0), (1.0, 1.0, 0.5, 1, 1, 1, 1))
+NORM = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (1.5, 1.0, 1.0, 0, 0, 0, 0), (1.0, 1.0, 0.5, 1, 1, 1, 1))
 
 
 def demonstrations(seed: int = 0) -> Demonstrations:

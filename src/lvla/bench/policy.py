@@ -15,7 +15,7 @@ INSTRUCTION = "fly to the top of the red shelf, then to the front of the blue cr
 
 
 def _batch(cfg: PolicyConfig, size: int, rng: np.random.Generator) -> dict:
-    norm = Normalizer((5.0, 4.0, 1.5), (2.0, 2.0, 0.5), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
+    norm = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
     frames = rng.integers(0, 255, (size, cfg.resolution, cfg.resolution, 3), dtype=np.uint8)
     batch = Processor(cfg, norm).observations(frames, frames, [INSTRUCTION] * size, [FORMULA] * size,
                                               rng.normal(size=(size, 7)))  # fmt: skip

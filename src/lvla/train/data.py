@@ -21,6 +21,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import torch
 
+from lvla.models.processor import Normalizer
 from lvla.sim.frames import images_of
 
 
@@ -82,6 +83,13 @@ def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], in
     if not index:
         raise FileNotFoundError(f"no frames-*.parquet in {folder}: run `dvc repro render`")
     return index, np.concatenate(ego), np.concatenate(room), np.concatenate(states)
+
+
+def fit_normalizer(demos: Demonstrations) -> Normalizer:
+    """Statistics of every rendered decision step of D: chunk offsets a_k − p_τ and states."""
+    keys = sorted(demos.frame_index)
+    offsets = np.stack([demos.chunk_at(t, s) - demos.positions[t][s] for t, s in keys])
+    return Normalizer.fit(offsets, demos.states[[demos.frame_index[k] for k in keys]])
 
 
 def bc_samples(demos: Demonstrations) -> np.ndarray:

@@ -41,8 +41,13 @@ def _batch(processor: Processor, demos: Demonstrations, traj: np.ndarray, steps:
     instructions = [demos.instructions[int(t)] for t in traj]
     batch = processor.observations(ego, room, instructions, formulas, states)
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(traj, steps, strict=True)])
-    batch["actions"] = processor.normalizer.actions(chunks)
+    batch["actions"] = processor.normalizer.actions(chunks, origins(demos, traj, steps))
     return {k: v.to(device) for k, v in batch.items()}
+
+
+def origins(demos: Demonstrations, traj: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """(B, 3): the positions p_τ the chunks are offsets from."""
+    return np.stack([demos.positions[int(t)][int(s)] for t, s in zip(traj, steps, strict=True)])
 
 
 def _noise(shape: tuple[int, ...], generator: torch.Generator) -> torch.Tensor:
@@ -71,10 +76,7 @@ def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, sam
     x_t = noisy_actions(actions, noise, time)
     v = policy.velocity(policy.encode_prefix(batch), x_t, time)
     fm = (v - velocity_target(actions, noise)).pow(2).mean()
-    norm = processor.normalizer
-    metres = one_step_actions(x_t, v, time) * torch.tensor(norm.action_std, device=device) + torch.tensor(
-        norm.action_mean, device=device
-    )
+    metres = processor.normalizer.positions(one_step_actions(x_t, v, time), origins(demos, rows[:, 0], rows[:, 1]))
     episodes = torch.as_tensor(
         np.stack([demos.episode(int(t)) for t in rows[:, 0]]), dtype=torch.float32, device=device
     )
@@ -100,7 +102,8 @@ def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s
             formulas.append(demos.formulas[int(formula)])
     batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)
     negative = np.stack([demos.chunk_at(t, st) for t, st in zip(neg_traj, steps, strict=True)])
-    a_neg = processor.normalizer.actions(negative).to(device)
+    # a⁻ is judged in the context o⁺, so it is an offset from the satisfying rollout's p_τ like a⁺.
+    a_neg = processor.normalizer.actions(negative, origins(demos, np.array(pos_traj), np.array(steps))).to(device)
     eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(s.windows, dim=0).to(device)
     gamma = sample_time(len(pairs), generator).repeat_interleave(s.windows).to(device)
     return batch, batch["actions"], a_neg, eps, gamma

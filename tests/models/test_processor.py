@@ -1,0 +1,45 @@
+"""The normaliser: chunks as standardised offsets from the current position, and back."""
+
+import numpy as np
+import pytest
+import torch
+
+from lvla.models.checkpoint import load_policy, save_policy
+from lvla.models.policy import Policy
+from lvla.models.processor import Normalizer
+from tests.models.test_policy import SMALL
+
+PER_K = Normalizer(((0.1, 0.0, 0.0), (0.2, 0.0, 0.0)), ((0.5, 0.5, 0.25), (1.0, 1.0, 0.5)), (0,) * 7, (1,) * 7)
+
+
+def test_actions_are_standardised_offsets_per_chunk_index():
+    origin = np.array([[2.0, 3.0, 1.0]])
+    chunk = np.array([[[2.6, 3.5, 1.5], [3.2, 2.0, 0.0]]])
+    # k = 0: ((0.6, 0.5, 0.5) - (0.1, 0, 0)) / (0.5, 0.5, 0.25); k = 1: ((1.2, -1, -1) - (0.2, 0, 0)) / (1, 1, 0.5)
+    expected = torch.tensor([[[1.0, 1.0, 2.0], [1.0, -1.0, -2.0]]])
+    torch.testing.assert_close(PER_K.actions(chunk, origin), expected)
+    np.testing.assert_allclose(PER_K.metres(expected, origin), chunk, atol=1e-6)
+
+
+def test_positions_is_differentiable():
+    actions = torch.zeros(1, 2, 3, requires_grad=True)
+    PER_K.positions(actions, np.zeros((1, 3))).sum().backward()
+    torch.testing.assert_close(actions.grad, torch.tensor(PER_K.action_std).expand(1, 2, 3))
+
+
+def test_fit_gives_per_index_statistics_with_a_floor():
+    offsets = np.array([[[0.0, 0.0, 0.0], [1.0, 0.0, 2.0]], [[0.0, 0.0, 0.0], [3.0, 0.0, 4.0]]])
+    norm = Normalizer.fit(offsets, np.arange(14.0).reshape(2, 7))
+    assert norm.action_mean == ((0.0, 0.0, 0.0), (2.0, 0.0, 3.0))
+    assert norm.action_std == ((1e-3, 1e-3, 1e-3), (1.0, 1e-3, 1.0))
+    assert norm.state_mean == tuple(np.arange(3.5, 10.5, 1.0)) and norm.state_std == (3.5,) * 7
+
+
+@pytest.mark.parametrize("norm", [PER_K, Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (0,) * 7, (1,) * 7)])
+def test_round_trip_through_a_dict(norm):
+    assert Normalizer.from_dict(norm.to_dict()) == norm
+
+
+def test_checkpoint_keeps_per_index_statistics(tmp_path):
+    path = save_policy(tmp_path / "m.pt", Policy(SMALL), PER_K)
+    assert load_policy(path, "train@x")[1] == PER_K
