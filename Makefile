@@ -53,6 +53,7 @@ repro: setup
 	$(if $(PROFILE),$(BIN)/lvla params apply profiles/$(PROFILE).yaml,)
 	$(BIN)/lvla params check
 	$(BIN)/dvc repro
+	$(BIN)/lvla timings
 
 test: setup
 	$(BIN)/python -m pytest -q
@@ -66,6 +67,7 @@ bench: setup
 	$(BIN)/lvla bench crate
 	$(BIN)/lvla bench render
 	$(BIN)/lvla bench policy
+	$(BIN)/lvla bench noop
 
 mlflow-ui: setup
 	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(CURDIR)/mlflow.db --host 127.0.0.1 --port 5000 --workers 1

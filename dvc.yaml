@@ -168,3 +168,66 @@ stages:
       metrics:
         - reports/metrics/train/${key}.json:
             cache: false
+
+  eval:
+    foreach: ${train.methods}
+    do:
+      cmd: python pipeline/eval.py ${key}
+      deps:
+        - pipeline/eval.py
+        - pipeline/_common.py
+        - artifacts/models/${key}.pt
+        - artifacts/curate/eval_entries.parquet
+        - artifacts/scenes/envs.parquet
+        - artifacts/scenes/tasks.parquet
+        - artifacts/scenes/mjcf
+        - artifacts/formulas/bank.parquet
+        - src/lvla/evaluate
+        - src/lvla/sim
+        - src/lvla/models
+        - src/lvla/stl
+      params:
+        - seed
+        - rate_hz
+        - sim
+        - stl
+        - render.resolution
+        - monitor.episode_steps
+        - eval
+      outs:
+        - artifacts/eval/${key}/rollouts.parquet
+      metrics:
+        - reports/metrics/${key}.json:
+            cache: false
+
+  report:                    # outputs are small and kept in git (cache: false) so they can be read on the forge
+    cmd: python pipeline/report.py
+    deps:
+      - pipeline/report.py
+      - pipeline/_common.py
+      - paper/results.json
+      - artifacts/eval         # every eval@<method> rollouts file
+      - reports/metrics        # every eval@<method> summary (and the train/pretrain metrics)
+      - artifacts/curate/eval_entries.parquet
+      - artifacts/curate/stats.json
+      - artifacts/crate/trajectories.parquet
+      - artifacts/formulas/bank.parquet
+      - artifacts/scenes/envs.parquet
+      - artifacts/scenes/tasks.parquet
+      - src/lvla/report
+      - src/lvla/evaluate/metrics.py
+    params:
+      - seed
+      - eval
+      - report
+      - train.methods
+    outs:
+      - reports/tables:
+          cache: false
+      - reports/figures:
+          cache: false
+      - reports/README.md:
+          cache: false
+    metrics:
+      - reports/paired_comparisons.json:
+          cache: false

@@ -176,7 +176,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
   methods:                   # *_artifact: the method's DVC dependencies (validated against init / encoder)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 1200, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet, encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder: pretrained, steps: 3000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet, encoder_artifact: artifacts/crate/trajectories.parquet}
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -213,3 +213,11 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet}
+
+eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
+  actions_per_query: 40      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk)
+  bootstrap_resamples: 2000  # percentile bootstrap of every rate
+  confidence: 0.95
+
+report:                      # stage `report`: tables and figures, ours beside the paper's (paper/results.json)
+  rollout_examples: 3        # entries drawn with base vs logic_vla closed-loop rollouts over the scene

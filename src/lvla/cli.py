@@ -129,6 +129,19 @@ def _bench_policy(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench_noop(args: argparse.Namespace) -> int:
+    from lvla.bench.noop import bench_noop
+
+    try:
+        times = bench_noop(args.repeats)
+    except RuntimeError as err:
+        print(err, file=sys.stderr)
+        return 2
+    print(f"dvc repro on an up-to-date pipeline: {', '.join(f'{t:.2f}' for t in times)} s "
+          f"(best {min(times):.2f} s; target <= 3 s)")  # fmt: skip
+    return 0
+
+
 def _scene_warehouses(params: config.Params) -> list:
     from lvla.scenes import SceneSpec, generate_warehouse
     from lvla.seeds import rng_for
@@ -167,8 +180,19 @@ def _figure_tasks(args: argparse.Namespace) -> int:
     centre = (np.asarray(warehouse.workspace_lo) + np.asarray(warehouse.workspace_hi)) / 2
     with SceneRenderer(complete_mjcf(warehouse), 384) as renderer:
         frame = renderer.render(np.array([[*warehouse.start_centre, 0.0]]))["room"][0]
-    out = tasks_figure(warehouse, tasks, paths, frame, Path(args.out or f"reports/figures/tasks_env{args.env}.png"))
+    out = tasks_figure(warehouse, tasks, paths, frame, Path(args.out or f"tasks_env{args.env}.png"))
     print(f"wrote {out} ({sum(len(p) for p in paths.values())} demonstrations, room centre {centre.round(1).tolist()})")
+    return 0
+
+
+def _timings(args: argparse.Namespace) -> int:
+    """Per-stage wall times of the latest MLflow runs, as a Markdown table."""
+    from lvla.report.timings import latest_stage_times, write_timings
+
+    params = config.load(Path(args.params))
+    rows = latest_stage_times(params.tracking.uri, params.tracking.experiment, Path.cwd())
+    out = write_timings(rows, Path(args.out))
+    print(f"wrote {out}: {len(rows)} stages, {sum(r[1] for r in rows):.0f} s in all")
     return 0
 
 
@@ -212,13 +236,23 @@ def build_parser() -> argparse.ArgumentParser:
     policy.add_argument("--batch-size", type=int, default=32)
     policy.add_argument("--variants", nargs="+", default=["graph", "text", "none"], choices=["graph", "text", "none"])
     policy.set_defaults(func=_bench_policy)
+    noop = bench.add_parser("noop", help="`dvc repro` on an up-to-date pipeline (run after `make repro`)")
+    noop.add_argument("--repeats", type=int, default=3)
+    noop.set_defaults(func=_bench_noop)
 
     figure = sub.add_parser("figure", help="figures from the artifacts").add_subparsers(dest="name", required=True)
     tasks = figure.add_parser("tasks", help="the six tasks of one warehouse with demonstrations (Figure 2)")
     tasks.add_argument("--env", type=int, default=0)
     tasks.add_argument("--artifacts", default="artifacts")
-    tasks.add_argument("--out", help="PNG path (default reports/figures/tasks_env<N>.png)")
+    tasks.add_argument(
+        "--out", help="PNG path (default tasks_env<N>.png; the report stage writes reports/figures/tasks.png)"
+    )
     tasks.set_defaults(func=_figure_tasks)
+
+    timings = sub.add_parser("timings", help="per-stage wall times of the latest MLflow runs (reports/timings.md)")
+    timings.add_argument("--params", default="params.yaml")
+    timings.add_argument("--out", default="reports/timings.md")
+    timings.set_defaults(func=_timings)
     return parser
 
 

@@ -399,6 +399,20 @@ class MonitorConfig(Section):
     rtamt_check_pairs: int = Field(200, ge=0)  # random (trajectory, formula) pairs re-evaluated by rtamt
 
 
+class EvalConfig(Section):
+    """Closed-loop evaluation (stages ``eval@<method>``); an episode has ``monitor.episode_steps`` samples."""
+
+    actions_per_query: int = Field(40, ge=1)  # actions of each chunk executed before the next query (<= policy.chunk)
+    bootstrap_resamples: int = Field(2000, ge=100)  # percentile bootstrap of every rate
+    confidence: float = Field(0.95, gt=0, lt=1)  # level of the bootstrap intervals
+
+
+class ReportConfig(Section):
+    """The paper's tables and figures, ours beside theirs (stage ``report``)."""
+
+    rollout_examples: int = Field(3, ge=1, le=12)  # entries drawn with base vs logic_vla rollouts over the scene
+
+
 class Params(Section):
     """The whole of params.yaml."""
 
@@ -417,6 +431,8 @@ class Params(Section):
     encoder: EncoderSection = EncoderSection()
     policy: PolicySection = PolicySection()
     train: TrainSection = TrainSection()
+    eval: EvalConfig = EvalConfig()
+    report: ReportConfig = ReportConfig()
 
     @model_validator(mode="after")
     def _episodes_cover_formulas_and_flights(self) -> Params:
@@ -442,6 +458,11 @@ class Params(Section):
             raise ValueError(
                 f"curate.window_stride: {self.curate.window_stride} must be a multiple of render.stride "
                 f"({self.render.stride}) so every window start has rendered frames"
+            )
+        if self.eval.actions_per_query > self.policy.chunk:
+            raise ValueError(
+                f"eval.actions_per_query: {self.eval.actions_per_query} exceeds the policy's chunk of "
+                f"{self.policy.chunk} actions (policy.chunk)"
             )
         if self.scenes.clearance < self.crate.margin:
             raise ValueError(

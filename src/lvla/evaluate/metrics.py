@@ -1,0 +1,66 @@
+"""Per-rollout outcomes and per-split summaries with bootstrap confidence intervals.
+
+* STL satisfied: ρ^φ(s) >= 0 (the paper's convention: zero robustness counts as satisfaction).
+* NL task success: the rollout visits every target region of the task in the prescribed order,
+  a visit being a sample inside the target box after the previous target's visit.
+* collision: any contact of the drone with the floor, a wall or an obstacle.
+* safe (the paper's safety table leaves it uncaptioned; our definition): the rollout completes
+  the NL task without any collision.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+RATES = ("stl_sat", "nl_task", "collision", "safe")
+
+
+def ordered_visits(positions: np.ndarray, targets: np.ndarray) -> bool:
+    """Whether positions (T, 3) enter targets (k, 2, 3) one after another, in order."""
+    start = 0
+    for box in targets:
+        inside = np.flatnonzero(((positions[start:] >= box[0]) & (positions[start:] <= box[1])).all(axis=1))
+        if not len(inside):
+            return False
+        start += int(inside[0]) + 1
+    return True
+
+
+def bootstrap_ci(values: Sequence[float], seed: int, resamples: int = 2000, level: float = 0.95) -> tuple[float, float]:
+    """Percentile bootstrap interval of the mean."""
+    values = np.asarray(values, dtype=float)
+    if len(values) == 0:
+        return float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    means = values[rng.integers(0, len(values), size=(resamples, len(values)))].mean(axis=1)
+    tail = (1 - level) / 2 * 100
+    return float(np.percentile(means, tail)), float(np.percentile(means, 100 - tail))
+
+
+def summarize(rollouts: pd.DataFrame, seed: int, resamples: int = 2000, level: float = 0.95) -> dict[str, dict]:
+    """Per split: rates in percent with bootstrap CIs at ``level``, ρ mean ± std and ρ_min, and the count."""
+    out = {}
+    for split, rows in rollouts.groupby("split", sort=True):
+        entry = {"rollouts": int(len(rows)), "rho_mean": float(rows.rho.mean()), "rho_std": float(rows.rho.std(ddof=0)),
+                 "rho_min": float(rows.rho.min())}  # fmt: skip
+        for i, rate in enumerate(RATES):
+            values = rows[rate].astype(float).to_numpy()
+            lo, hi = bootstrap_ci(values, seed + i, resamples, level)
+            entry[rate] = 100 * float(values.mean())
+            entry[f"{rate}_ci"] = [100 * lo, 100 * hi]
+        out[str(split)] = entry
+    return out
+
+
+def paired_difference(
+    a: pd.DataFrame, b: pd.DataFrame, seed: int, column: str = "stl_sat", resamples: int = 2000, level: float = 0.95
+) -> dict:
+    """Mean of a − b over the same (entry, initial state) rollouts, in points, with a bootstrap CI."""
+    keys = ["entry_id", "start"]
+    joined = a[[*keys, column]].merge(b[[*keys, column]], on=keys, suffixes=("_a", "_b"))
+    diff = joined[f"{column}_a"].astype(float) - joined[f"{column}_b"].astype(float)
+    lo, hi = bootstrap_ci(diff.to_numpy(), seed, resamples, level)
+    return {"difference": 100 * float(diff.mean()), "ci": [100 * lo, 100 * hi], "pairs": int(len(diff))}

@@ -1,0 +1,88 @@
+"""Closed-loop rollouts of a policy in the MuJoCo simulator, batched per warehouse.
+
+Every rollout starts at one of its entry's initial states; the policy is queried on the latest
+observation (both cameras, the instruction, the formula, the drone state), the first
+``actions_per_query`` actions of its chunk are executed at 10 Hz, and it is queried again, until
+``episode_steps`` steps have run. All rollouts of one warehouse advance together: one batched
+policy call per query round. The flow-matching noise of each rollout comes from its own seed, so
+a rollout does not depend on which others share its batch (up to floating-point summation order
+in batched matrix products).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from lvla.evaluate.metrics import ordered_visits
+from lvla.models.policy import Policy
+from lvla.models.processor import Processor
+from lvla.sim.simulator import BatchSimulator, SimSettings
+from lvla.stl.robustness import robustness
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    episode_steps: int = 300  # H: the rollout is s_0 .. s_H
+    actions_per_query: int = 40
+    resolution: int = 64
+    sim: SimSettings = field(default_factory=SimSettings)
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One evaluation entry of one warehouse, with its N initial states and their seeds."""
+
+    entry_id: int
+    split: str
+    task_id: int
+    formula: str
+    instruction: str
+    targets: np.ndarray  # (k, 2, 3) target boxes in visiting order
+    starts: np.ndarray  # (N, 3)
+    seeds: tuple[int, ...]  # one per initial state
+
+
+def _states(sim: BatchSimulator, rate_hz: float) -> np.ndarray:
+    """(B, 7): position, yaw and the velocity over the last step (zero before the first)."""
+    positions = [np.stack(p[-2:]) for p in sim.positions]
+    velocity = np.array([(p[-1] - p[0]) * rate_hz if len(p) == 2 else np.zeros(3) for p in positions])
+    return np.concatenate([sim.states, velocity], axis=1)
+
+
+def rollout_warehouse(policy: Policy, processor: Processor, xml: str, entries: list[Entry], s: EvalSettings,
+                      signals: tuple[str, ...] = ("x", "y", "z")) -> list[dict]:  # fmt: skip
+    """One record per rollout: ids, ρ, STL satisfied, NL task success, collision, safe, trajectory."""
+    flat = [(e, i) for e in entries for i in range(len(e.starts))]
+    starts = np.stack([e.starts[i] for e, i in flat])
+    seeds = [e.seeds[i] for e, i in flat]
+    sim = BatchSimulator(xml, s.sim, resolution=s.resolution)
+    sim.reset(starts, seeds)
+    generators = [torch.Generator().manual_seed(int(seed) % 2**63) for seed in seeds]
+    instructions = [e.instruction for e, _ in flat]
+    formulas = [e.formula for e, _ in flat]
+    policy.eval()
+    done = 0
+    while done < s.episode_steps:
+        obs = sim.observe()
+        states = _states(sim, s.sim.rate_hz)
+        batch = processor.observations(obs["ego"], obs["room"], instructions, formulas, states)
+        noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators])
+        chunk = processor.normalizer.metres(policy.sample_actions(batch, noise=noise), states[:, :3])
+        n = min(s.actions_per_query, s.episode_steps - done)
+        sim.execute(chunk[:, :n])
+        done += n
+    trajectories = sim.trajectory()
+    sim.close()
+    return [_record(e, i, trajectories[k], sim.collisions[k], signals) for k, (e, i) in enumerate(flat)]
+
+
+def _record(entry: Entry, start: int, trajectory: np.ndarray, collisions: list[bool], signals: tuple[str, ...]) -> dict:
+    rho = float(robustness([entry.formula], trajectory[None], signals)[0, 0])
+    task = ordered_visits(trajectory, entry.targets)
+    collided = bool(any(collisions))
+    return {"entry_id": entry.entry_id, "split": entry.split, "start": start, "seed": int(entry.seeds[start]),
+            "rho": rho, "stl_sat": rho >= 0.0, "nl_task": task, "collision": collided, "safe": task and not collided,
+            "first_collision": int(np.argmax(collisions)) if collided else -1, "trajectory": trajectory}  # fmt: skip

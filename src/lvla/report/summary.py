@@ -1,0 +1,70 @@
+"""The report's verdict, computed from the numbers: does our run reproduce the paper's findings?
+
+The paper's two findings (Table I), checked on every split:
+
+1. Logic-VLA has the highest STL satisfaction of the five compared methods, with NL task success
+   near the base policy's (within ``TASK_TOLERANCE`` points);
+2. smooth robust semantics trade task success for satisfaction: Smooth 2× satisfies more than
+   STL-SFT and completes fewer tasks, and doubling λ_ρ moves both further.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from lvla.report.tables import MAIN_METHODS, METHOD_NAMES, SPLIT_NAMES, SPLITS
+
+TASK_TOLERANCE = 5.0  # points of NL task success that still count as "near base"
+MEANINGFUL_TASK = 20.0  # below this base NL task success (%), task-success comparisons say little
+
+
+def _best(metrics: Mapping, split: str) -> str:
+    return max(MAIN_METHODS, key=lambda m: metrics[m][split]["stl_sat"])
+
+
+def finding_logic_vla(metrics: Mapping) -> tuple[bool, str]:
+    parts, holds = [], True
+    for split in SPLITS:
+        lv, base = metrics["logic_vla"][split], metrics["base"][split]
+        best = _best(metrics, split)
+        near = abs(lv["nl_task"] - base["nl_task"]) <= TASK_TOLERANCE
+        holds &= best == "logic_vla" and near
+        rank = (
+            "highest"
+            if best == "logic_vla"
+            else f"highest is {METHOD_NAMES[best]} at {metrics[best][split]['stl_sat']:.1f}%"
+        )
+        parts.append(f"{SPLIT_NAMES[split]}: Logic-VLA {lv['stl_sat']:.1f}% STL Sat ({rank}), "
+                     f"NL task {lv['nl_task']:.1f}% vs base {base['nl_task']:.1f}%")  # fmt: skip
+    return holds, "; ".join(parts)
+
+
+def finding_smooth(metrics: Mapping) -> tuple[bool, str]:
+    parts, holds = [], True
+    for split in SPLITS:
+        sft, s1, s2 = (metrics[m][split] for m in ("stl_sft", "smooth_1x", "smooth_2x"))
+        trade = s2["stl_sat"] > sft["stl_sat"] and s2["nl_task"] < sft["nl_task"]
+        monotone = s2["stl_sat"] >= s1["stl_sat"] and s2["nl_task"] <= s1["nl_task"]
+        holds &= trade and monotone
+        sat = " → ".join(f"{m['stl_sat']:.1f}" for m in (sft, s1, s2))
+        task = " → ".join(f"{m['nl_task']:.1f}" for m in (sft, s1, s2))
+        parts.append(f"{SPLIT_NAMES[split]}: STL Sat {sat}%, NL task {task}%")
+    return holds, "; ".join(parts)
+
+
+def verdict(metrics: Mapping) -> str:
+    """One paragraph: each finding, whether it holds on every split, and the numbers it rests on."""
+    lv, lv_text = finding_logic_vla(metrics)
+    sm, sm_text = finding_smooth(metrics)
+    status = {True: "reproduced", False: "not reproduced"}
+    overall = ("Our run reproduces both of the paper's findings." if lv and sm else
+               "Our run reproduces one of the paper's two findings." if lv or sm else
+               "Our run reproduces neither of the paper's findings.")  # fmt: skip
+    low = [SPLIT_NAMES[s] for s in SPLITS if metrics["base"][s]["nl_task"] < MEANINGFUL_TASK]
+    caveat = (f" Caveat: the base policy completes the NL task in under {MEANINGFUL_TASK:.0f}% of rollouts on "
+              f"{', '.join(low)}, so the task-success halves of both findings compare numbers near zero and "
+              "say little; the satisfaction halves stand on their own." if low else "")  # fmt: skip
+    return (f"{overall} (1) *Logic-VLA has the highest STL satisfaction with task success near base* "
+            f"(within {TASK_TOLERANCE:.0f} points) — {status[lv]}. {lv_text}. (2) *Smooth robust semantics trade "
+            f"task success for satisfaction* (STL-SFT → Smooth 1× → Smooth 2×) — {status[sm]}. {sm_text}."
+            + caveat)  # fmt: skip
