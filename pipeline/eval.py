@@ -73,7 +73,8 @@ def evaluate(method: str, params: config.Params, tracker: Any) -> str:
         raise ArtifactError(f"{checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
                             f"{params.render.resolution}; rerun `dvc repro {stage}`")  # fmt: skip
     s, signals = settings(params), tuple(params.stl.signals)
-    jobs = [WarehouseJob(str(checkpoint), stage, _mjcf(env), tuple(entries), s, signals)
+    # The checkpoint path is absolute: a Dask worker loads it from its own working directory.
+    jobs = [WarehouseJob(str(checkpoint.resolve()), stage, _mjcf(env), tuple(entries), s, signals)
             for env, entries in sorted(_entries(params).items())]  # fmt: skip
     records = [r for part in fan_out(run_job, jobs, desc=f"eval@{method}", **fan_out_options(params)) for r in part]
     table = rollouts_table(records)

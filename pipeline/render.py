@@ -35,11 +35,11 @@ def render(params: config.Params, tracker: Any) -> str:
     models = _models(set(envs))
     for stale in OUT.glob("frames-*.parquet"):  # a previous run may have had more shards
         stale.unlink()
-    shards = []
+    shards, out = [], OUT.resolve()  # absolute: a Dask worker writes the shard from its own working directory
     for index, first in enumerate(range(0, len(ids), cfg.shard_size)):
         part = slice(first, first + cfg.shard_size)
         used = set(envs[part])
-        shards.append(Shard(index, OUT / f"frames-{index:04d}.parquet", tuple(ids[part]), tuple(envs[part]),
+        shards.append(Shard(index, out / f"frames-{index:04d}.parquet", tuple(ids[part]), tuple(envs[part]),
                             tuple(positions[part]), tuple(velocities[part]), {e: models[e] for e in used},
                             cfg.resolution, cfg.stride, params.sim.heading_smoothing))  # fmt: skip
     rows = sum(fan_out(render_shard, shards, desc="render", **fan_out_options(params)))
