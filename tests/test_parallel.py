@@ -103,6 +103,27 @@ def test_dask_existing_cluster() -> None:
         assert fan_out(math.factorial, ITEMS, runner="dask", dask_address=cluster.scheduler_address) == EXPECTED
 
 
+def test_server_listens_on_loopback_only(prefect_home: Path) -> None:
+    import psutil
+
+    from lvla.parallel import fan_out, stop_server
+
+    fan_out(abs, [-1], runner="threads")
+    record = json.loads((prefect_home / "lvla-server.json").read_text())
+    try:
+        tree = [psutil.Process(record["pid"]), *psutil.Process(record["pid"]).children(recursive=True)]
+        listening = [c.laddr.ip for p in tree for c in p.net_connections("inet") if c.status == psutil.CONN_LISTEN]
+        assert listening and set(listening) == {"127.0.0.1"}
+    finally:
+        stop_server()
+
+
+def test_makefile_serves_mlflow_on_loopback_only() -> None:
+    makefile = (Path(__file__).parents[1] / "Makefile").read_text()
+    (line,) = [x for x in makefile.splitlines() if "mlflow ui" in x]
+    assert "--host 127.0.0.1" in line
+
+
 def test_server_is_reused_and_a_stale_record_replaced(prefect_home: Path) -> None:
     from lvla.parallel import fan_out, stop_server
 
