@@ -7,11 +7,12 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 from _common import run_stage
 
 from lvla import config
 from lvla.artifacts import ArtifactError, read_json, read_parquet, read_table, write_json
-from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+from lvla.crate.tables import TRAJECTORIES_SCHEMA
 from lvla.curate.tables import ENTRIES_SCHEMA
 from lvla.evaluate import ROLLOUTS_SCHEMA
 from lvla.evaluate.metrics import paired_difference
@@ -26,11 +27,9 @@ from lvla.report.tables import (
     safety_table,
     write_table,
 )
-from lvla.report.tasks_figure import tasks_figure
+from lvla.report.tasks_figure import warehouse_tasks_figure
 from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
 from lvla.seeds import derive_seed
-from lvla.sim.model import complete_mjcf
-from lvla.sim.render import SceneRenderer
 from lvla.stl.bank import BANK_SCHEMA
 
 ART, REPORTS = Path("artifacts"), Path("reports")
@@ -50,13 +49,10 @@ def _evaluations(methods: list[str]) -> tuple[dict, dict[str, pd.DataFrame]]:
     return metrics, rollouts
 
 
-def _dataset_counts(entries: pd.DataFrame) -> dict[str, float]:
+def _dataset_counts(entries: pd.DataFrame, bank: pd.DataFrame, trajectories: pa.Table) -> dict[str, float]:
     """Our values of the paper's dataset_counts keys."""
     stats = read_json(ART / "curate/stats.json", "curate")["ours"]
-    trajectories = read_table(ART / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate", ["env_id", "task_id"])
-    bank = read_table(ART / "formulas/bank.parquet", BANK_SCHEMA, "formulas").to_pandas()
-    envs = trajectories.column("env_id").to_numpy()
-    counts = {"trajectories_D": len(trajectories), "environments": len(set(envs)),
+    counts = {"trajectories_D": len(trajectories), "environments": len(set(trajectories.column("env_id").to_pylist())),
               "nl_tasks": len(set(trajectories.column("task_id").to_pylist())),
               "structural_templates": bank.structure_id.nunique(),
               "held_out_structures": bank.query("split == 'unseen_structure'").structure_id.nunique(),
@@ -93,21 +89,6 @@ def _scene(art: Path) -> tuple[dict, dict]:
     return warehouses, tasks
 
 
-def _tasks_figure(warehouses: dict, tasks: dict, path: Path) -> Path:
-    env = min(warehouses)
-    table = read_table(ART / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
-    paths: dict[int, list] = {}
-    for e, t, pos in zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(),
-                         column_arrays(table, "position"), strict=True):  # fmt: skip
-        if e == env:
-            paths.setdefault(t, []).append(pos)
-    warehouse = warehouses[env]
-    with SceneRenderer(complete_mjcf(warehouse), 384) as renderer:
-        frame = renderer.render(np.array([[*warehouse.start_centre, 0.0]]))["room"][0]
-    own = [t for (e, _), t in sorted(tasks.items()) if e == env]
-    return tasks_figure(warehouse, own, paths, frame, path)
-
-
 def _examples(entries: pd.DataFrame, rollouts: dict, warehouses: dict, tasks: dict, texts: dict, n: int) -> list:
     """``n`` entries, preferring those where Logic-VLA satisfies more often than base (deterministic order)."""
     base, lv = (rollouts[m].groupby("entry_id").stl_sat.mean() for m in ("base", "logic_vla"))
@@ -129,19 +110,20 @@ def report(params: config.Params, tracker: Any) -> str:
     paper = _paper()
     metrics, rollouts = _evaluations(methods)
     entries = read_table(ART / "curate/eval_entries.parquet", ENTRIES_SCHEMA, "curate").to_pandas()
+    bank = read_table(ART / "formulas/bank.parquet", BANK_SCHEMA, "formulas").to_pandas()
+    trajectories = read_table(ART / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
     try:
         tables = [main_table(metrics, paper), safety_table(metrics, paper), *ablation_tables(metrics, paper),
-                  dataset_table(_dataset_counts(entries), paper)]  # fmt: skip
+                  dataset_table(_dataset_counts(entries, bank, trajectories), paper)]  # fmt: skip
     except KeyError as err:
         raise ArtifactError(f"report: {err.args[0]}") from None
     written = [p for t in tables for p in write_table(t, REPORTS / "tables")]
     paired = _paired(rollouts, params)
     write_json(paired, REPORTS / "paired_comparisons.json")
     warehouses, tasks = _scene(ART)
-    bank = read_table(ART / "formulas/bank.parquet", BANK_SCHEMA, "formulas").to_pandas()
     texts = dict(zip(bank.formula_id, bank.text, strict=True))
     fig = REPORTS / "figures"
-    pictures = [_tasks_figure(warehouses, tasks, fig / "tasks.png"),
+    pictures = [warehouse_tasks_figure(warehouses[min(warehouses)], tasks.values(), trajectories, fig / "tasks.png"),
                 figures.ablation_bars(metrics, paper, fig / "ablations.png"),
                 figures.rho_histograms({m: rollouts[m] for m in methods}, fig / "rho_histograms.png"),
                 figures.rollouts_figure(_examples(entries, rollouts, warehouses, tasks, texts,

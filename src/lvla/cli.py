@@ -153,11 +153,9 @@ def _scene_warehouses(params: config.Params) -> list:
 def _figure_tasks(args: argparse.Namespace) -> int:
     """The six-task figure of one warehouse from the scenes and crate artifacts."""
     from lvla.artifacts import read_table
-    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
-    from lvla.report.tasks_figure import tasks_figure
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA
+    from lvla.report.tasks_figure import warehouse_tasks_figure
     from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
-    from lvla.sim.model import complete_mjcf
-    from lvla.sim.render import SceneRenderer
 
     art = Path(args.artifacts)
     warehouses = {
@@ -165,23 +163,13 @@ def _figure_tasks(args: argparse.Namespace) -> int:
     }
     if args.env not in warehouses:
         raise config.ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(warehouses)}")
-    warehouse = warehouses[args.env]
-    tasks = [
-        t
-        for t in tasks_from_table(read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes"))
-        if t.env_id == args.env
-    ]
+    tasks = tasks_from_table(read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes"))
     table = read_table(art / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
-    paths: dict[int, list] = {}
-    for env, task, pos in zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(),
-                              column_arrays(table, "position"), strict=True):  # fmt: skip
-        if env == args.env:
-            paths.setdefault(task, []).append(pos)
-    centre = (np.asarray(warehouse.workspace_lo) + np.asarray(warehouse.workspace_hi)) / 2
-    with SceneRenderer(complete_mjcf(warehouse), 384) as renderer:
-        frame = renderer.render(np.array([[*warehouse.start_centre, 0.0]]))["room"][0]
-    out = tasks_figure(warehouse, tasks, paths, frame, Path(args.out or f"tasks_env{args.env}.png"))
-    print(f"wrote {out} ({sum(len(p) for p in paths.values())} demonstrations, room centre {centre.round(1).tolist()})")
+    out = warehouse_tasks_figure(warehouses[args.env], tasks, table, Path(args.out or f"tasks_env{args.env}.png"))
+    shown = sum(e == args.env for e in table.column("env_id").to_pylist())
+    w = warehouses[args.env]
+    centre = (np.asarray(w.workspace_lo) + np.asarray(w.workspace_hi)) / 2
+    print(f"wrote {out} ({shown} demonstrations, room centre {centre.round(1).tolist()})")
     return 0
 
 

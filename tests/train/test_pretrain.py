@@ -21,14 +21,7 @@ ENC = EncoderConfig(width=32, layers=3, out_dim=32)
 CFG = PretrainConfig(epochs=12, batch_size=64, lr=3e-3, traj_width=32, head_width=64, seed=3)
 
 
-@pytest.fixture(autouse=True, scope="module")
-def _one_thread():
-    """One intra-op thread: these tensors are tiny, and on a busy 2-core machine OpenMP's spinning
-    workers slow every op by an order of magnitude."""
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def test_huber_by_hand():

@@ -3,6 +3,8 @@
 Six top views (x right, y up, metres), one per task: the obstacles in their colours, the start
 region, the task's targets numbered in visiting order, and up to ``per_task`` CRATE trajectories.
 Beside them, a room-view frame of the same warehouse rendered at a readable size.
+:func:`warehouse_tasks_figure` builds it from the scenes and crate tables (the report stage and
+``lvla figure tasks`` both use it).
 """
 
 from __future__ import annotations
@@ -68,3 +70,21 @@ def tasks_figure(
         fig.savefig(tmp, format="png")
     plt.close(fig)
     return Path(path)
+
+
+def warehouse_tasks_figure(warehouse, tasks: Sequence, trajectories, path: Path, size: int = 384) -> Path:  # noqa: ANN001
+    """The figure of ``warehouse``: its tasks among ``tasks``, its demonstrations among ``trajectories``
+    (a crate trajectories table), and a room-view frame rendered at ``size`` px from the start centre."""
+    from lvla.crate.tables import column_arrays
+    from lvla.sim.model import complete_mjcf
+    from lvla.sim.render import SceneRenderer
+
+    paths: dict[int, list[np.ndarray]] = {}
+    for env, task, pos in zip(trajectories.column("env_id").to_pylist(), trajectories.column("task_id").to_pylist(),
+                              column_arrays(trajectories, "position"), strict=True):  # fmt: skip
+        if env == warehouse.env_id:
+            paths.setdefault(task, []).append(pos)
+    with SceneRenderer(complete_mjcf(warehouse), size) as renderer:
+        frame = renderer.render(np.array([[*warehouse.start_centre, 0.0]]))["room"][0]
+    own = sorted((t for t in tasks if t.env_id == warehouse.env_id), key=lambda t: t.task_id)
+    return tasks_figure(warehouse, own, paths, frame, path)
