@@ -5,11 +5,16 @@ stages:
   formulas:
     cmd: python pipeline/formulas.py
     deps:
-      - pipeline/formulas.py
       - pipeline/_common.py
-      - src/lvla/stl
-      - src/lvla/seeds.py
+      - pipeline/formulas.py
       - src/lvla/artifacts.py
+      - src/lvla/errors.py
+      - src/lvla/seeds.py
+      - src/lvla/stl/bank.py
+      - src/lvla/stl/parser.py
+      - src/lvla/stl/syntax.py
+      - src/lvla/stl/tables.py
+      - src/lvla/stl/templates.py
     params:
       - seed
       - stl
@@ -20,12 +25,18 @@ stages:
   scenes:
     cmd: python pipeline/scenes.py
     deps:
-      - pipeline/scenes.py
       - pipeline/_common.py
-      - src/lvla/scenes
-      - src/lvla/sim/model.py
-      - src/lvla/seeds.py
+      - pipeline/scenes.py
       - src/lvla/artifacts.py
+      - src/lvla/errors.py
+      - src/lvla/scenes/mjcf.py
+      - src/lvla/scenes/model.py
+      - src/lvla/scenes/solvability.py
+      - src/lvla/scenes/tables.py
+      - src/lvla/scenes/tasks.py
+      - src/lvla/scenes/warehouse.py
+      - src/lvla/seeds.py
+      - src/lvla/sim/model.py
     params:
       - seed
       - scenes
@@ -37,15 +48,27 @@ stages:
   crate:
     cmd: python pipeline/crate.py
     deps:
-      - pipeline/crate.py
       - pipeline/_common.py
-      - artifacts/scenes/envs.parquet
-      - artifacts/scenes/tasks.parquet
-      - src/lvla/crate
+      - pipeline/crate.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/admissible.py
+      - src/lvla/crate/bezier.py
+      - src/lvla/crate/corridor.py
+      - src/lvla/crate/generate.py
+      - src/lvla/crate/geometry.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/plan.py
+      - src/lvla/crate/qp.py
+      - src/lvla/crate/quiet.py
+      - src/lvla/crate/roadmap.py
+      - src/lvla/crate/tables.py
+      - src/lvla/crate/timing.py
+      - src/lvla/errors.py
       - src/lvla/scenes/model.py
       - src/lvla/scenes/tables.py
       - src/lvla/seeds.py
-      - src/lvla/artifacts.py
+      - artifacts/scenes/envs.parquet
+      - artifacts/scenes/tasks.parquet
     params:
       - seed
       - rate_hz
@@ -57,14 +80,24 @@ stages:
   monitor:
     cmd: python pipeline/monitor.py
     deps:
-      - pipeline/monitor.py
       - pipeline/_common.py
+      - pipeline/monitor.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/tables.py
+      - src/lvla/errors.py
+      - src/lvla/monitor/check.py
+      - src/lvla/monitor/episodes.py
+      - src/lvla/monitor/tables.py
+      - src/lvla/seeds.py
+      - src/lvla/stl/backends.py
+      - src/lvla/stl/parser.py
+      - src/lvla/stl/robustness.py
+      - src/lvla/stl/rtamt_backend.py
+      - src/lvla/stl/syntax.py
+      - src/lvla/stl/tables.py
       - artifacts/crate/trajectories.parquet
       - artifacts/formulas/bank.parquet
-      - src/lvla/monitor.py
-      - src/lvla/stl
-      - src/lvla/crate/tables.py
-      - src/lvla/artifacts.py
     params:
       - seed
       - stl
@@ -75,13 +108,20 @@ stages:
   render:
     cmd: python pipeline/render.py
     deps:
-      - pipeline/render.py
       - pipeline/_common.py
+      - pipeline/render.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/tables.py
+      - src/lvla/errors.py
+      - src/lvla/scenes/mjcf.py
+      - src/lvla/scenes/model.py
+      - src/lvla/sim/frames.py
+      - src/lvla/sim/model.py
+      - src/lvla/sim/render.py
+      - src/lvla/sim/tables.py
       - artifacts/crate/trajectories.parquet
       - artifacts/scenes/mjcf
-      - src/lvla/sim
-      - src/lvla/crate/tables.py
-      - src/lvla/artifacts.py
     params:
       - render
       - sim.heading_smoothing
@@ -91,15 +131,27 @@ stages:
   curate:
     cmd: python pipeline/curate.py
     deps:
-      - pipeline/curate.py
       - pipeline/_common.py
+      - pipeline/curate.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/tables.py
+      - src/lvla/curate/construct.py
+      - src/lvla/curate/datasets.py
+      - src/lvla/curate/entries.py
+      - src/lvla/curate/groups.py
+      - src/lvla/curate/rules.py
+      - src/lvla/curate/tables.py
+      - src/lvla/errors.py
+      - src/lvla/monitor/tables.py
+      - src/lvla/scenes/model.py
+      - src/lvla/scenes/tables.py
+      - src/lvla/seeds.py
+      - src/lvla/stl/tables.py
       - artifacts/crate/trajectories.parquet
       - artifacts/scenes/envs.parquet
       - artifacts/monitor/robustness.parquet
       - artifacts/formulas/bank.parquet
-      - src/lvla/curate
-      - src/lvla/seeds.py
-      - src/lvla/artifacts.py
     params:
       - seed
       - curate
@@ -114,17 +166,27 @@ stages:
   pretrain_encoder:
     cmd: python pipeline/pretrain_encoder.py
     deps:
-      - pipeline/pretrain_encoder.py
       - pipeline/_common.py
+      - pipeline/pretrain_encoder.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/tables.py
+      - src/lvla/curate/tables.py
+      - src/lvla/errors.py
+      - src/lvla/models/encoder_checkpoint.py
+      - src/lvla/models/stl_encoder.py
+      - src/lvla/models/trajectory_encoder.py
+      - src/lvla/monitor/episodes.py
+      - src/lvla/seeds.py
+      - src/lvla/stl/graph.py
+      - src/lvla/stl/parser.py
+      - src/lvla/stl/syntax.py
+      - src/lvla/stl/tables.py
+      - src/lvla/train/huber.py
+      - src/lvla/train/pretrain.py
       - artifacts/curate/pretrain.parquet
       - artifacts/formulas/bank.parquet
       - artifacts/crate/trajectories.parquet
-      - src/lvla/models/stl_encoder.py
-      - src/lvla/models/trajectory_encoder.py
-      - src/lvla/train/pretrain.py
-      - src/lvla/stl
-      - src/lvla/monitor.py
-      - src/lvla/artifacts.py
     params:
       - seed
       - stl
@@ -141,8 +203,39 @@ stages:
     do:
       cmd: python pipeline/train.py ${key}
       deps:
-        - pipeline/train.py
         - pipeline/_common.py
+        - pipeline/train.py
+        - src/lvla/artifacts.py
+        - src/lvla/crate/model.py
+        - src/lvla/crate/tables.py
+        - src/lvla/curate/tables.py
+        - src/lvla/errors.py
+        - src/lvla/mappings.py
+        - src/lvla/models/checkpoint.py
+        - src/lvla/models/encoder_checkpoint.py
+        - src/lvla/models/flow.py
+        - src/lvla/models/layers.py
+        - src/lvla/models/policy.py
+        - src/lvla/models/processor.py
+        - src/lvla/models/stl_encoder.py
+        - src/lvla/models/tokenizer.py
+        - src/lvla/models/vision.py
+        - src/lvla/scenes/model.py
+        - src/lvla/scenes/tables.py
+        - src/lvla/seeds.py
+        - src/lvla/sim/tables.py
+        - src/lvla/stl/graph.py
+        - src/lvla/stl/parser.py
+        - src/lvla/stl/robustness.py
+        - src/lvla/stl/smooth.py
+        - src/lvla/stl/syntax.py
+        - src/lvla/stl/tables.py
+        - src/lvla/train/data.py
+        - src/lvla/train/huber.py
+        - src/lvla/train/loop.py
+        - src/lvla/train/losses.py
+        - src/lvla/train/methods.py
+        - src/lvla/train/objectives.py
         - artifacts/render
         - artifacts/crate/trajectories.parquet
         - artifacts/scenes/tasks.parquet
@@ -151,9 +244,6 @@ stages:
         - artifacts/curate/pairs.parquet
         - ${item.init_artifact}
         - ${item.encoder_artifact}
-        - src/lvla/models
-        - src/lvla/train
-        - src/lvla/stl
       params:
         - seed
         - stl
@@ -174,18 +264,42 @@ stages:
     do:
       cmd: python pipeline/eval.py ${key}
       deps:
-        - pipeline/eval.py
         - pipeline/_common.py
+        - pipeline/eval.py
+        - src/lvla/artifacts.py
+        - src/lvla/curate/tables.py
+        - src/lvla/errors.py
+        - src/lvla/evaluate/jobs.py
+        - src/lvla/evaluate/metrics.py
+        - src/lvla/evaluate/rollout.py
+        - src/lvla/evaluate/tables.py
+        - src/lvla/mappings.py
+        - src/lvla/models/checkpoint.py
+        - src/lvla/models/flow.py
+        - src/lvla/models/layers.py
+        - src/lvla/models/policy.py
+        - src/lvla/models/processor.py
+        - src/lvla/models/stl_encoder.py
+        - src/lvla/models/tokenizer.py
+        - src/lvla/models/vision.py
+        - src/lvla/scenes/mjcf.py
+        - src/lvla/scenes/model.py
+        - src/lvla/scenes/tables.py
+        - src/lvla/seeds.py
+        - src/lvla/sim/model.py
+        - src/lvla/sim/render.py
+        - src/lvla/sim/simulator.py
+        - src/lvla/stl/graph.py
+        - src/lvla/stl/parser.py
+        - src/lvla/stl/robustness.py
+        - src/lvla/stl/syntax.py
+        - src/lvla/stl/tables.py
         - artifacts/models/${key}.pt
         - artifacts/curate/eval_entries.parquet
         - artifacts/scenes/envs.parquet
         - artifacts/scenes/tasks.parquet
         - artifacts/scenes/mjcf
         - artifacts/formulas/bank.parquet
-        - src/lvla/evaluate
-        - src/lvla/sim
-        - src/lvla/models
-        - src/lvla/stl
       params:
         - seed
         - rate_hz
@@ -203,8 +317,27 @@ stages:
   report:                    # outputs are small and kept in git (cache: false) so they can be read on the forge
     cmd: python pipeline/report.py
     deps:
-      - pipeline/report.py
       - pipeline/_common.py
+      - pipeline/report.py
+      - src/lvla/artifacts.py
+      - src/lvla/crate/model.py
+      - src/lvla/crate/tables.py
+      - src/lvla/curate/tables.py
+      - src/lvla/errors.py
+      - src/lvla/evaluate/metrics.py
+      - src/lvla/evaluate/tables.py
+      - src/lvla/report/figures.py
+      - src/lvla/report/readme.py
+      - src/lvla/report/summary.py
+      - src/lvla/report/tables.py
+      - src/lvla/report/tasks_figure.py
+      - src/lvla/scenes/mjcf.py
+      - src/lvla/scenes/model.py
+      - src/lvla/scenes/tables.py
+      - src/lvla/seeds.py
+      - src/lvla/sim/model.py
+      - src/lvla/sim/render.py
+      - src/lvla/stl/tables.py
       - paper/results.json
       - artifacts/eval         # every eval@<method> rollouts file
       - reports/metrics        # every eval@<method> summary (and the train/pretrain metrics)
@@ -214,8 +347,6 @@ stages:
       - artifacts/formulas/bank.parquet
       - artifacts/scenes/envs.parquet
       - artifacts/scenes/tasks.parquet
-      - src/lvla/report
-      - src/lvla/evaluate/metrics.py
     params:
       - seed
       - eval

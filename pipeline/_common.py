@@ -9,13 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from lvla import config
-from lvla.artifacts import ArtifactError
-from lvla.stl.parser import STLSyntaxError
-from lvla.tracking import TrackingError, stage_tracker
+from lvla.errors import LvlaError
+from lvla.tracking import stage_tracker
 
 PARAMS_FILE = Path("params.yaml")
-# Errors whose message already says what is wrong and how to fix it: print it, exit 1, no traceback.
-EXPECTED_ERRORS = (config.ParamsError, ArtifactError, STLSyntaxError, TrackingError)
 
 
 def run_stage(stage: str, sections: tuple[str, ...], body: Callable[[config.Params, Any], str]) -> None:
@@ -36,7 +33,7 @@ def run_stage(stage: str, sections: tuple[str, ...], body: Callable[[config.Para
         with opened as tracker:
             summary = body(params, tracker)
             tracker.log_metrics({"wall_time_s": time.perf_counter() - started})
-    except EXPECTED_ERRORS as err:
+    except LvlaError as err:  # its message says what is wrong and how to fix it: no traceback
         print(f"stage {stage} failed: {err}", file=sys.stderr)
         raise SystemExit(1) from None
     print(f"{stage}: {summary} ({time.perf_counter() - started:.1f} s)")

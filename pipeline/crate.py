@@ -9,9 +9,9 @@ from _common import fan_out_options, run_stage
 
 from lvla import config
 from lvla.artifacts import read_table, write_json, write_parquet
-from lvla.crate import COUNT_KEYS, crate_spec, generate, instance_for
+from lvla.crate.generate import COUNT_KEYS, crate_spec, generate, instance_for
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_table
-from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
+from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
 
 SCENES = Path("artifacts/scenes")
 OUT = Path("artifacts/crate")

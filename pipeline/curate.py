@@ -12,7 +12,7 @@ from _common import run_stage
 from lvla import config
 from lvla.artifacts import read_table, write_json, write_parquet
 from lvla.crate.tables import TRAJECTORIES_SCHEMA
-from lvla.curate import CurateError, CurateSpec, curate
+from lvla.curate.construct import CurateError, CurateSpec, curate
 from lvla.curate.entries import EntryCounts
 from lvla.curate.rules import PairRule, SelectionRule
 from lvla.curate.tables import (
@@ -23,9 +23,9 @@ from lvla.curate.tables import (
     PRETRAIN_SCHEMA,
     to_table,
 )
-from lvla.monitor import ROBUSTNESS_SCHEMA
-from lvla.scenes import ENVS_SCHEMA
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.monitor.tables import ROBUSTNESS_SCHEMA
+from lvla.scenes.tables import ENVS_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 
 OUT = Path("artifacts/curate")
 

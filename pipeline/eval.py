@@ -13,16 +13,16 @@ from _common import fan_out_options, run_stage
 from lvla import config
 from lvla.artifacts import ArtifactError, read_table, write_json, write_parquet
 from lvla.curate.tables import ENTRIES_SCHEMA
-from lvla.evaluate import ROLLOUTS_SCHEMA, WarehouseJob, rollouts_table, run_job
+from lvla.evaluate.jobs import WarehouseJob, run_job
 from lvla.evaluate.metrics import summarize
 from lvla.evaluate.rollout import Entry, EvalSettings
+from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_table
 from lvla.models.checkpoint import load_policy
 from lvla.parallel import fan_out
-from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA
-from lvla.scenes.tables import tasks_from_table, warehouses_from_table
+from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
 from lvla.seeds import derive_seed
 from lvla.sim.simulator import SimSettings
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 
 ART = Path("artifacts")
 

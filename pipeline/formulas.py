@@ -9,7 +9,8 @@ from _common import run_stage
 
 from lvla import config
 from lvla.artifacts import write_parquet
-from lvla.stl.bank import BANK_SCHEMA, BankError, build_bank_for, split_counts, structures_of
+from lvla.stl.bank import BankError, build_bank_for
+from lvla.stl.tables import BANK_SCHEMA, split_counts, structures_of
 
 OUT = Path("artifacts/formulas/bank.parquet")
 

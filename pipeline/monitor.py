@@ -12,9 +12,11 @@ from _common import run_stage
 from lvla import config
 from lvla.artifacts import read_table, write_parquet
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
-from lvla.monitor import ROBUSTNESS_SCHEMA, episode_signals, robustness_matrix, robustness_table, rtamt_spot_check
+from lvla.monitor.check import robustness_matrix, rtamt_spot_check
+from lvla.monitor.episodes import episode_signals
+from lvla.monitor.tables import ROBUSTNESS_SCHEMA, robustness_table
 from lvla.seeds import rng_for
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 
 TOLERANCE = 1e-9  # largest allowed |ρ - ρ_rtamt|
 OUT = Path("artifacts/monitor/robustness.parquet")

@@ -14,10 +14,11 @@ from lvla import config
 from lvla.artifacts import ArtifactError, read_table, write_json
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
 from lvla.curate.tables import PRETRAIN_SCHEMA
+from lvla.models.encoder_checkpoint import save_encoder
 from lvla.models.stl_encoder import EncoderConfig
-from lvla.monitor import episode_signals
-from lvla.stl.bank import BANK_SCHEMA
-from lvla.train.pretrain import PretrainConfig, pretrain_encoder, save_encoder
+from lvla.monitor.episodes import episode_signals
+from lvla.stl.tables import BANK_SCHEMA
+from lvla.train.pretrain import PretrainConfig, pretrain_encoder
 
 PRETRAIN = Path("artifacts/curate/pretrain.parquet")
 BANK = Path("artifacts/formulas/bank.parquet")

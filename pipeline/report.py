@@ -14,8 +14,8 @@ from lvla import config
 from lvla.artifacts import ArtifactError, read_json, read_parquet, read_table, write_json
 from lvla.crate.tables import TRAJECTORIES_SCHEMA
 from lvla.curate.tables import ENTRIES_SCHEMA
-from lvla.evaluate import ROLLOUTS_SCHEMA
 from lvla.evaluate.metrics import paired_difference
+from lvla.evaluate.tables import ROLLOUTS_SCHEMA
 from lvla.report import figures
 from lvla.report.readme import report_readme
 from lvla.report.tables import (
@@ -28,9 +28,9 @@ from lvla.report.tables import (
     write_table,
 )
 from lvla.report.tasks_figure import warehouse_tasks_figure
-from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
+from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
 from lvla.seeds import derive_seed
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 
 ART, REPORTS = Path("artifacts"), Path("reports")
 PAPER = Path("paper/results.json")

@@ -9,15 +9,10 @@ from _common import run_stage
 
 from lvla import config
 from lvla.artifacts import atomic_path, write_parquet
-from lvla.scenes import (
-    ENVS_SCHEMA,
-    TASKS_SCHEMA,
-    SceneSpec,
-    envs_table,
-    generate_warehouse,
-    make_tasks,
-    tasks_table,
-)
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, envs_table, tasks_table
+from lvla.scenes.tasks import make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 from lvla.seeds import rng_for
 from lvla.sim.model import complete_mjcf
 

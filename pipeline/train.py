@@ -21,9 +21,9 @@ from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
 from lvla.models.checkpoint import save_policy
 from lvla.models.policy import policy_config
 from lvla.models.processor import Processor
-from lvla.scenes import TASKS_SCHEMA
+from lvla.scenes.tables import TASKS_SCHEMA
 from lvla.seeds import derive_seed
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 from lvla.tracking import params_hash
 from lvla.train.data import Demonstrations, bc_samples, fit_normalizer, load_frames, sft_samples
 from lvla.train.loop import LoopSettings, train_loop

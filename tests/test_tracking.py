@@ -22,7 +22,6 @@ from lvla.tracking import (
     NullTracker,
     Tracker,
     TrackingError,
-    flatten_params,
     git_commit,
     params_hash,
     stage_tracker,
@@ -162,10 +161,6 @@ def test_params_hash_stable_order_independent_and_value_sensitive() -> None:
     assert params_hash(changed) != params_hash(PARAMS)
     assert params_hash({"a": 1}) != params_hash({"a": "1"})
     assert params_hash({}) == "44136fa355b3678a"  # sha256("{}"): pinned so the hash never drifts silently
-
-
-def test_flatten_params_keeps_leaves() -> None:
-    assert flatten_params({"a": {"b": {"c": 1}}, "e": {}, "f": [1]}) == {"a.b.c": 1, "e": {}, "f": [1]}
 
 
 def test_git_commit(tmp_path: Path) -> None:

@@ -20,9 +20,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-
-class ArtifactError(RuntimeError):
-    """A missing, truncated or malformed artifact; the message names the file and the stage to rerun."""
+from lvla.errors import ArtifactError
 
 
 @contextlib.contextmanager

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from lvla import config
-from lvla.artifacts import ArtifactError
+from lvla.errors import LvlaError, ParamsError
 
 
 def _params_check(args: argparse.Namespace) -> int:
@@ -53,8 +53,8 @@ def _bench_stl(args: argparse.Namespace) -> int:
 
 def _scene_instances(params: config.Params) -> list:
     """The CRATE instances of the warehouses and tasks the scenes stage builds from ``params``."""
-    from lvla.crate import instance_for
-    from lvla.scenes import make_tasks
+    from lvla.crate.generate import instance_for
+    from lvla.scenes.tasks import make_tasks
     from lvla.seeds import rng_for
 
     out = []
@@ -65,7 +65,7 @@ def _scene_instances(params: config.Params) -> list:
 
 def _bench_crate(args: argparse.Namespace) -> int:
     from lvla.bench.crate import TARGET_REUSE, TARGET_SCALE_S, bench_reuse, bench_scale, report_reuse, report_scale
-    from lvla.crate import crate_spec
+    from lvla.crate.generate import crate_spec
 
     params = config.load(args.params, args.profile)
     spec = crate_spec(params.crate, params.rate_hz)
@@ -84,7 +84,7 @@ def _bench_crate(args: argparse.Namespace) -> int:
 
 def _bench_render(args: argparse.Namespace) -> int:
     from lvla.bench.render import TARGET_SCALING, camera_fps, closed_loop_steps, stage_throughput
-    from lvla.crate import crate_spec, generate
+    from lvla.crate.generate import crate_spec, generate
     from lvla.sim.frames import Shard
     from lvla.sim.model import complete_mjcf
 
@@ -143,7 +143,8 @@ def _bench_noop(args: argparse.Namespace) -> int:
 
 
 def _scene_warehouses(params: config.Params) -> list:
-    from lvla.scenes import SceneSpec, generate_warehouse
+    from lvla.scenes.model import SceneSpec
+    from lvla.scenes.warehouse import generate_warehouse
     from lvla.seeds import rng_for
 
     spec = SceneSpec(**params.scenes.model_dump(exclude={"n_envs"}))
@@ -155,14 +156,14 @@ def _figure_tasks(args: argparse.Namespace) -> int:
     from lvla.artifacts import read_table
     from lvla.crate.tables import TRAJECTORIES_SCHEMA
     from lvla.report.tasks_figure import warehouse_tasks_figure
-    from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
+    from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
 
     art = Path(args.artifacts)
     warehouses = {
         w.env_id: w for w in warehouses_from_table(read_table(art / "scenes/envs.parquet", ENVS_SCHEMA, "scenes"))
     }
     if args.env not in warehouses:
-        raise config.ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(warehouses)}")
+        raise ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(warehouses)}")
     tasks = tasks_from_table(read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes"))
     table = read_table(art / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
     out = warehouse_tasks_figure(warehouses[args.env], tasks, table, Path(args.out or f"tasks_env{args.env}.png"))
@@ -248,10 +249,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except config.ParamsError as err:
-        print(err, file=sys.stderr)
-        return 2
-    except ArtifactError as err:
+    except LvlaError as err:  # its message says what is wrong and how to fix it: no traceback
         print(err, file=sys.stderr)
         return 2
 

@@ -17,13 +17,10 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from lvla.errors import ParamsError
 from lvla.stl.templates import N_SELF_MIRROR_STRUCTURES
 
 _RELATIVE_KEY = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*): ")
-
-
-class ParamsError(ValueError):
-    """A params file (or overlay) that does not satisfy the schema."""
 
 
 class Section(BaseModel):

@@ -36,6 +36,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
+from lvla.errors import LvlaError
 from lvla.prefect_server import api_session, stop_server
 
 for _key, _value in {
@@ -59,7 +60,7 @@ __all__ = ["RUNNERS", "FanOutError", "fan_out", "stop_server"]
 _JOBS: dict[str, tuple[Callable[[Any], Any], list[Any], str]] = {}
 
 
-class FanOutError(RuntimeError):
+class FanOutError(LvlaError, RuntimeError):
     """One item of a ``fan_out`` failed; ``index`` is its position, the original error is chained."""
 
     def __init__(self, message: str, index: int | None = None) -> None:

@@ -25,6 +25,9 @@ from pathlib import Path
 from types import TracebackType
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
 
+from lvla.errors import LvlaError
+from lvla.mappings import flatten
+
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")
 os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")  # no "View run at" lines on stdout
 os.environ.setdefault("MLFLOW_LOGGING_LEVEL", "WARNING")  # mlflow sets its loggers from this at import
@@ -50,7 +53,7 @@ _T = TypeVar("_T")
 _log = logging.getLogger(__name__)
 
 
-class TrackingError(RuntimeError):
+class TrackingError(LvlaError, RuntimeError):
     """The tracking store cannot be used; the message names the URI and how to fix it."""
 
 
@@ -65,18 +68,6 @@ class Tracker(Protocol):
     def log_artifact(self, path: str | Path) -> None: ...
     def log_dict(self, data: Mapping, name: str) -> None: ...
     def set_tags(self, tags: Mapping[str, str]) -> None: ...
-
-
-def flatten_params(params: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``{"a": {"b": 1}}`` -> ``{"a.b": 1}``; an empty nested mapping stays as the value ``{}``."""
-    flat: dict[str, Any] = {}
-    for key, value in params.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, Mapping) and value:
-            flat.update(flatten_params(value, f"{name}."))
-        else:
-            flat[name] = value
-    return flat
 
 
 def _json_default(value: Any) -> Any:
@@ -141,7 +132,7 @@ class NullTracker:
         self.tags: dict[str, str] = {}
 
     def log_params(self, params: Mapping[str, Any]) -> None:
-        self.params.update(flatten_params(params))
+        self.params.update(flatten(params))
 
     def log_metrics(self, metrics: Mapping[str, float], step: int | None = None) -> None:
         self.metrics.append((step, {key: float(value) for key, value in metrics.items()}))
@@ -332,7 +323,7 @@ class MlflowTracker:
         from mlflow.utils.validation import MAX_PARAM_VAL_LENGTH
 
         client, run_id = self._require_run()
-        flat = flatten_params(params)
+        flat = flatten(params)
         texts = {key: value if isinstance(value, str) else _to_json(value) for key, value in flat.items()}
         entries = [Param(key, _truncate(text, MAX_PARAM_VAL_LENGTH)) for key, text in texts.items()]
         for start in range(0, len(entries), _MAX_BATCH):

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from lvla.crate import check
+from lvla.crate.admissible import check
 from lvla.crate.corridor import build_corridor
 from lvla.crate.geometry import inflate, segments_hit_boxes
 from lvla.crate.plan import plan_instance

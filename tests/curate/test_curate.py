@@ -8,13 +8,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from lvla.crate import instance_for
+from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
-from lvla.curate import CurateError, CurateSpec, curate
+from lvla.curate.construct import CurateError, CurateSpec, curate
 from lvla.curate.entries import EntryCounts
 from lvla.curate.rules import PairRule
-from lvla.monitor import episode_signals, robustness_matrix
-from lvla.scenes import SceneSpec, generate_warehouse, make_tasks
+from lvla.monitor.check import robustness_matrix
+from lvla.monitor.episodes import episode_signals
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.tasks import make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 from lvla.stl.bank import BankCounts, build_bank
 from lvla.stl.templates import SamplerRanges
 from tests.crate.instances import SMALL

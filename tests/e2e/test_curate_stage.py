@@ -19,7 +19,7 @@ def test_curate_and_pretrain_encoder_stages(tiny_repo):
     assert "pretrain_encoder: E_STL pre-trained" in run.stdout
     metrics = json.loads((tiny_repo.path / "reports/metrics/pretrain_encoder.json").read_text())
     assert 0.0 <= metrics["validation_sign_accuracy"] <= 1.0 and metrics["epochs"] == 2
-    from lvla.train.pretrain import load_encoder
+    from lvla.models.encoder_checkpoint import load_encoder
 
     encoder = load_encoder(tiny_repo.path / "artifacts/models/stl_encoder.pt")
     assert encoder.encode(["eventually[0:10](x >= 1.0)"], ("x", "y", "z")).shape == (1, 16)

@@ -9,9 +9,9 @@ import pytest
 
 from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_from_table
-from lvla.monitor import ROBUSTNESS_SCHEMA
-from lvla.scenes import ENVS_SCHEMA, TASKS_SCHEMA
-from lvla.stl.bank import BANK_SCHEMA
+from lvla.monitor.tables import ROBUSTNESS_SCHEMA
+from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA
+from lvla.stl.tables import BANK_SCHEMA
 
 pytestmark = pytest.mark.e2e
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from lvla.artifacts import read_parquet
-from lvla.stl import parse
-from lvla.stl.bank import BANK_SCHEMA, split_counts
+from lvla.stl.parser import parse
+from lvla.stl.tables import BANK_SCHEMA, split_counts
 
 pytestmark = pytest.mark.e2e
 

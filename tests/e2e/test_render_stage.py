@@ -8,7 +8,7 @@ import pytest
 
 from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA
-from lvla.sim.frames import frames_schema, images_of
+from lvla.sim.tables import frames_schema, images_of
 
 pytestmark = pytest.mark.e2e
 

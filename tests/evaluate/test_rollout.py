@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from lvla.evaluate import ROLLOUTS_SCHEMA, rollouts_table
 from lvla.evaluate.rollout import Entry, EvalSettings, rollout_warehouse
+from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_table
 from lvla.models.policy import Policy
 from lvla.models.processor import Normalizer, Processor
 from lvla.sim.model import complete_mjcf

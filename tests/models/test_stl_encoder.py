@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 import torch
 
-from lvla.models import EncoderConfig, RobustnessHead, STLEncoder, TrajectoryEncoder
+from lvla.models.stl_encoder import EncoderConfig, STLEncoder
+from lvla.models.trajectory_encoder import RobustnessHead, TrajectoryEncoder
 from lvla.stl.graph import OPERATORS, feature_dim, graph_tensors, to_batch
 
 SIGNALS = ("x", "y", "z")

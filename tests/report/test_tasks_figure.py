@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 from PIL import Image
 
-from lvla.crate import instance_for
+from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
 from lvla.report.tasks_figure import tasks_figure
-from lvla.scenes import SceneSpec, generate_warehouse, make_tasks
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.tasks import make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 from tests.crate.instances import SMALL
 
 

@@ -6,7 +6,8 @@ import itertools
 
 import numpy as np
 
-from lvla.scenes import PALETTE, SceneSpec, Warehouse
+from lvla.scenes.model import SceneSpec, Warehouse
+from lvla.scenes.warehouse import PALETTE
 
 TOL = 1e-9
 

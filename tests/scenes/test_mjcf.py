@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from lvla.scenes import SceneSpec, generate_warehouse, warehouse_mjcf
-from lvla.scenes.mjcf import REGION_GROUP
+from lvla.scenes.mjcf import REGION_GROUP, warehouse_mjcf
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.warehouse import generate_warehouse
 
 DRONE = """    <body name="drone" pos="{x} {y} {z}">
       <freejoint/>

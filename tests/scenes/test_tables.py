@@ -9,17 +9,17 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from lvla.scenes import (
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.tables import (
     ENVS_SCHEMA,
     TASKS_SCHEMA,
-    SceneSpec,
     envs_table,
-    generate_warehouse,
-    make_tasks,
     tasks_from_table,
     tasks_table,
     warehouses_from_table,
 )
+from lvla.scenes.tasks import make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lvla.scenes import FAMILIES, SceneSpec, Target, generate_warehouse, instruction_text, make_tasks
+from lvla.scenes.model import SceneSpec, Target
+from lvla.scenes.tasks import FAMILIES, instruction_text, make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 
 LENGTHS = {"reach": 1, "reach_two": 2, "reach_three": 3, "reach_and_return": 2, "two_and_return": 3, "reverse_two": 2}
 

@@ -11,8 +11,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from lvla.scenes import Obstacle, SceneSpec, Target, Warehouse, generate_warehouse, unreachable_targets
-from lvla.scenes.solvability import grid_axes, reachable_nodes
+from lvla.scenes.model import Obstacle, SceneSpec, Target, Warehouse
+from lvla.scenes.solvability import grid_axes, reachable_nodes, unreachable_targets
+from lvla.scenes.warehouse import generate_warehouse
 from tests.scenes.helpers import check_invariants, linf_gap
 
 SPEC = SceneSpec()

@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 
-from lvla.sim.frames import Shard, decision_steps, frames_schema, images_of, render_shard, trajectory_states
+from lvla.sim.frames import Shard, decision_steps, render_shard, trajectory_states
 from lvla.sim.model import complete_mjcf, heading_sequence, next_heading
 from lvla.sim.render import SceneRenderer
+from lvla.sim.tables import frames_schema, images_of
 from tests.sim.scenes import one_box
 
 

@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lvla.crate import instance_for
+from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
-from lvla.scenes import SceneSpec, generate_warehouse, make_tasks
+from lvla.scenes.model import SceneSpec
+from lvla.scenes.tasks import make_tasks
+from lvla.scenes.warehouse import generate_warehouse
 from lvla.sim.model import complete_mjcf
 from lvla.sim.simulator import BatchSimulator, SimSettings
 from tests.crate.instances import SMALL

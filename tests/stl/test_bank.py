@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from lvla.stl import parse
-from lvla.stl.bank import BankCounts, BankError, build_bank, split_counts, structures_of
+from lvla.stl.bank import BankCounts, BankError, build_bank
+from lvla.stl.parser import parse
+from lvla.stl.tables import split_counts, structures_of
 from lvla.stl.templates import SamplerRanges
 
 RANGES = SamplerRanges(("x", "y", "z"), {"x": (0.5, 9.5), "y": (0.5, 7.5), "z": (0.2, 3.0)}, 120, 5, 2)

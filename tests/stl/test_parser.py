@@ -8,8 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lvla.stl import STLSyntaxError, parse, to_text
-from lvla.stl.parser import MAX_DEPTH, check_signal_name
+from lvla.stl.parser import MAX_DEPTH, STLSyntaxError, check_signal_name, parse, to_text
 from lvla.stl.syntax import Always, And, Eventually, Implies, Not, Or, Predicate, Until
 from tests.stl.strategies import formulas
 

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from lvla.stl import parse, robustness
-from lvla.stl.robustness import sliding_reduce
+from lvla.stl.parser import parse
+from lvla.stl.robustness import robustness, sliding_reduce
 from lvla.stl.rtamt_backend import robustness_rtamt
 from lvla.stl.syntax import horizon
 from tests.stl.strategies import formulas
@@ -148,7 +148,7 @@ def test_horizon_bounds_the_samples_needed(f):
 
 @pytest.mark.rtamt
 def test_backends_agree():
-    from lvla.stl import robustness_backend
+    from lvla.stl.backends import robustness_backend
 
     traj = _trajectories(3, 4, 50)
     texts = ["eventually[0:20](x >= 0.5)", "(y <= 0.0) until[2:30] (z >= 0.2)"]

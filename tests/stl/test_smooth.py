@@ -9,7 +9,7 @@ import pytest
 import torch
 from hypothesis import given, settings
 
-from lvla.stl import robustness
+from lvla.stl.robustness import robustness
 from lvla.stl.smooth import smooth_robustness
 from tests.stl.strategies import formulas
 

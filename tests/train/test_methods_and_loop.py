@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from lvla.models.checkpoint import save_policy
+from lvla.models.encoder_checkpoint import save_encoder
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.tracking import NullTracker
@@ -14,7 +15,6 @@ from lvla.train.data import bc_samples
 from lvla.train.loop import LoopSettings, lr_factor, train_loop
 from lvla.train.methods import MethodSpec, build_policy, method_config
 from lvla.train.objectives import ObjectiveSettings, flow_matching_step
-from lvla.train.pretrain import save_encoder
 from tests.train.toy import NORM, config, demonstrations
 
 SFT = MethodSpec("stl_sft", "flow_matching", "d_plus", "base", "graph", "prefix", "pretrained", 3)

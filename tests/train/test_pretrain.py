@@ -8,12 +8,14 @@ import pytest
 import torch
 
 from lvla.artifacts import ArtifactError
-from lvla.models import EncoderConfig, STLEncoder
+from lvla.models.encoder_checkpoint import load_encoder, save_encoder
+from lvla.models.stl_encoder import EncoderConfig, STLEncoder
 from lvla.stl.parser import to_text
 from lvla.stl.robustness import robustness
 from lvla.stl.templates import STRUCTURES, SamplerRanges, sample_formula
 from lvla.tracking import NullTracker
-from lvla.train import PretrainConfig, huber, load_encoder, pretrain_encoder, save_encoder
+from lvla.train.huber import huber
+from lvla.train.pretrain import PretrainConfig, pretrain_encoder
 
 SIGNALS = ("x", "y", "z")
 T = 101

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from lvla.crate import generate
+from lvla.crate.generate import generate
 from lvla.crate.plan import CrateSpec, Instance, _attractors, _corridors, inner_box
 from lvla.crate.qp import CorridorQP
 from lvla.crate.quiet import native_stdout_silenced

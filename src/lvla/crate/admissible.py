@@ -13,7 +13,8 @@ import numpy as np
 
 from lvla.crate.bezier import derivative_matrix
 from lvla.crate.geometry import boxes_overlap_interior, inflate, shrink
-from lvla.crate.plan import CrateSpec, Instance, Trajectory
+from lvla.crate.model import Instance, Trajectory
+from lvla.crate.plan import CrateSpec
 
 EXACT = 1e-9  # m: rounding slack for conditions that hold exactly by construction
 REST = 1e-6  # m/s, m/s²: speed and acceleration counted as rest

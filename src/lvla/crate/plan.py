@@ -16,22 +16,11 @@ import numpy as np
 
 from lvla.crate.bezier import evaluate
 from lvla.crate.corridor import Corridor, CorridorError, build_corridor
+from lvla.crate.model import Instance, Trajectory
 from lvla.crate.qp import CorridorQP, QPSettings
 from lvla.crate.roadmap import alternative_routes, build_roadmap
 from lvla.crate.timing import allocate, duration_weights
 from lvla.seeds import derive_seed
-
-
-@dataclass(frozen=True)
-class Instance:
-    """A problem instance (Problem "data" of the appendix); boxes are (2, 3) arrays [lo, hi], metres."""
-
-    env_id: int
-    task_id: int
-    workspace: np.ndarray
-    obstacles: np.ndarray  # (n, 2, 3)
-    start: np.ndarray  # S
-    targets: np.ndarray  # (k, 2, 3), in visiting order
 
 
 @dataclass(frozen=True)
@@ -55,29 +44,6 @@ class CrateSpec:
     rate_hz: float = 10.0
     max_trajectories: int = 50
     qp: QPSettings = field(default_factory=QPSettings)
-
-
-@dataclass(frozen=True)
-class Trajectory:
-    """One certified demonstration: the spline and its samples at rate_hz."""
-
-    env_id: int
-    task_id: int
-    route: int
-    timing: int
-    draw: int
-    seed: int
-    durations: np.ndarray  # (M,)
-    control_points: np.ndarray  # (M, d+1, 3)
-    target_times: np.ndarray  # (k,) τ_k, on the sample grid
-    time: np.ndarray  # (K,)
-    position: np.ndarray  # (K, 3)
-    velocity: np.ndarray
-    acceleration: np.ndarray
-
-    @property
-    def duration(self) -> float:
-        return float(self.durations.sum())
 
 
 def inner_box(target: np.ndarray) -> np.ndarray:

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 import pyarrow as pa
 
-from lvla.crate.plan import Trajectory
+from lvla.crate.model import Trajectory
 
 VEC3 = pa.list_(pa.float64(), 3)
 TRAJECTORIES_SCHEMA = pa.schema(

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from lvla.errors import ParamsError
 from lvla.seeds import derive_seed, rng_for
 
 
@@ -31,7 +32,7 @@ class EntryCounts:
     max_sat_fraction: float
 
 
-class EntryError(ValueError):
+class EntryError(ParamsError):
     """Not enough feasible, non-trivial candidates for the requested entries of a split."""
 
 

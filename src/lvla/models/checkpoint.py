@@ -12,28 +12,20 @@ from pathlib import Path
 from typing import Any
 
 from lvla.artifacts import load_checkpoint, save_checkpoint
+from lvla.errors import ArtifactError
+from lvla.mappings import flatten
 from lvla.models.policy import SPEC_MODULES, Policy, PolicyConfig
 from lvla.models.processor import Normalizer
 from lvla.models.stl_encoder import EncoderConfig
 
 
-class CheckpointMismatch(ValueError):
-    """The checkpoint was made for another model configuration."""
-
-
-def _flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    out = {}
-    for key, value in data.items():
-        if isinstance(value, dict):
-            out.update(_flat(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
+class CheckpointMismatch(ArtifactError, ValueError):
+    """The checkpoint was made for another model configuration; the message names every differing key."""
 
 
 def config_differences(found: dict[str, Any], expected: dict[str, Any]) -> list[str]:
     """'key (checkpoint A, params B)' for every differing (dotted) key."""
-    a, b = _flat(found), _flat(expected)
+    a, b = flatten(found), flatten(expected)
     keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
     return [f"{k} (checkpoint {a.get(k)!r}, params {b.get(k)!r})" for k in keys]
 

@@ -15,26 +15,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pyarrow as pa
 
 from lvla.artifacts import write_parquet
 from lvla.sim.model import heading_sequence, initial_heading
 from lvla.sim.render import CAMERAS, SceneRenderer
-
-STATE_FIELDS = ("x", "y", "z", "yaw", "vx", "vy", "vz")
-
-
-def frames_schema(resolution: int) -> pa.Schema:
-    """(traj_id, step, camera, image: uint8 H*W*3 row-major RGB, state: STATE_FIELDS)."""
-    return pa.schema(
-        [
-            pa.field("traj_id", pa.int32(), nullable=False),
-            pa.field("step", pa.int32(), nullable=False),
-            pa.field("camera", pa.string(), nullable=False),
-            pa.field("image", pa.list_(pa.uint8(), resolution * resolution * 3), nullable=False),
-            pa.field("state", pa.list_(pa.float64(), len(STATE_FIELDS)), nullable=False),
-        ]
-    )
+from lvla.sim.tables import frames_schema, frames_table
 
 
 @dataclass(frozen=True)
@@ -92,28 +77,6 @@ def render_shard(shard: Shard) -> int:
                 cameras.append(camera)
                 images.append(frames[camera][k].ravel())
                 states.append(full[step])
-    table = _table(ids, steps, cameras, images, states, shard.resolution)
+    table = frames_table(ids, steps, cameras, images, states, shard.resolution)
     write_parquet(table, shard.path, frames_schema(shard.resolution))
     return table.num_rows
-
-
-def _table(ids: list, steps: list, cameras: list, images: list, states: list, resolution: int) -> pa.Table:
-    width = resolution * resolution * 3
-    pixels = np.concatenate(images) if images else np.zeros(0, dtype=np.uint8)
-    state = np.concatenate(states) if states else np.zeros(0)
-    return pa.table(
-        {
-            "traj_id": pa.array(ids, pa.int32()),
-            "step": pa.array(steps, pa.int32()),
-            "camera": pa.array(cameras, pa.string()),
-            "image": pa.FixedSizeListArray.from_arrays(pa.array(pixels, pa.uint8()), width),
-            "state": pa.FixedSizeListArray.from_arrays(pa.array(state, pa.float64()), len(STATE_FIELDS)),
-        },
-        schema=frames_schema(resolution),
-    )
-
-
-def images_of(table: pa.Table, resolution: int) -> np.ndarray:
-    """The image column as uint8 (N, H, W, 3)."""
-    flat = table.column("image").combine_chunks().values.to_numpy()
-    return flat.reshape(-1, resolution, resolution, 3)

@@ -15,31 +15,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 import pandas as pd
 import pyarrow as pa
 
+from lvla.errors import ParamsError
 from lvla.seeds import rng_for
 from lvla.stl.parser import to_text
 from lvla.stl.syntax import horizon, size
+from lvla.stl.tables import BANK_SCHEMA
 from lvla.stl.templates import STRUCTURES, SamplerRanges, held_out_structures, sample_formula
 
-SPLITS = ("train", "unseen_parameter", "unseen_structure")
 
-BANK_SCHEMA = pa.schema(
-    [
-        pa.field("formula_id", pa.int32(), nullable=False),
-        pa.field("text", pa.string(), nullable=False),
-        pa.field("structure_id", pa.int16(), nullable=False),
-        pa.field("template", pa.string(), nullable=False),
-        pa.field("split", pa.string(), nullable=False),
-        pa.field("horizon", pa.int32(), nullable=False),
-        pa.field("n_nodes", pa.int16(), nullable=False),
-    ]
-)
-
-
-class BankError(ValueError):
+class BankError(ParamsError):
     """The sampler could not produce the requested distinct formulas."""
 
 
@@ -113,14 +100,3 @@ def _draw_distinct(structure, ranges, rng, taken, max_attempts, split):  # noqa:
         " the parameter ranges are too narrow for the requested count (widen the threshold ranges, allow more"
         " threshold decimals or a longer horizon, or ask for fewer formulas per structure)"
     )
-
-
-def split_counts(bank: pd.DataFrame) -> dict[str, int]:
-    """Formulas per split (every split present, zero when empty)."""
-    counts = bank["split"].value_counts()
-    return {split: int(counts.get(split, 0)) for split in SPLITS}
-
-
-def structures_of(bank: pd.DataFrame, split: str) -> np.ndarray:
-    """Sorted distinct structure ids of one split."""
-    return np.unique(bank.loc[bank["split"] == split, "structure_id"].to_numpy())

@@ -16,6 +16,7 @@ import re
 from collections.abc import Iterable
 from typing import NamedTuple
 
+from lvla.errors import LvlaError
 from lvla.stl.syntax import (
     Always,
     And,
@@ -60,7 +61,7 @@ _KEYWORDS = {
 }  # fmt: skip
 
 
-class STLSyntaxError(ValueError):
+class STLSyntaxError(LvlaError, ValueError):
     """Malformed formula text: the position (0-based character index) and what was expected."""
 
     def __init__(self, text: str, position: int, message: str) -> None:

@@ -22,7 +22,7 @@ import pyarrow.parquet as pq
 import torch
 
 from lvla.models.processor import Normalizer
-from lvla.sim.frames import images_of
+from lvla.sim.tables import images_of
 
 
 @dataclass

@@ -17,7 +17,7 @@ import torch
 from lvla.stl.parser import parse
 from lvla.stl.robustness import Evaluator
 from lvla.stl.smooth import SmoothSemantics
-from lvla.train.pretrain import huber
+from lvla.train.huber import huber
 
 
 def one_step_actions(x_t: torch.Tensor, v: torch.Tensor, t: torch.Tensor) -> torch.Tensor:

@@ -20,9 +20,9 @@ from pathlib import Path
 import torch
 
 from lvla.models.checkpoint import load_base_weights, load_policy
+from lvla.models.encoder_checkpoint import load_encoder
 from lvla.models.policy import Policy, PolicyConfig, set_trainable
 from lvla.models.processor import Normalizer
-from lvla.train.pretrain import load_encoder
 
 OBJECTIVES = ("flow_matching", "smooth", "ipo")
 DATA = ("demonstrations", "d_plus", "pairs")

@@ -19,8 +19,7 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -29,12 +28,12 @@ from scipy.stats import spearmanr
 from torch import nn
 from tqdm import tqdm
 
-from lvla.artifacts import load_checkpoint, save_checkpoint
 from lvla.models.stl_encoder import EncoderConfig, STLEncoder
 from lvla.models.trajectory_encoder import RobustnessHead, TrajectoryEncoder
 from lvla.seeds import derive_seed
 from lvla.stl.graph import graph_tensors
 from lvla.tracking import Tracker
+from lvla.train.huber import huber
 
 STAGE = "pretrain_encoder"
 PARTS = ("train", "validation", "unseen_parameter")
@@ -55,14 +54,6 @@ class PretrainConfig:
     traj_width: int = 64  # E_traj hidden width and output dimension
     head_width: int = 128  # g_ψ hidden width
     room_scale: float = 10.0  # E_traj divides positions by this (m)
-
-
-def huber(pred: torch.Tensor, target: torch.Tensor, delta: float) -> torch.Tensor:
-    """Elementwise Huber loss H_δ(pred − target): ½r² for |r| ≤ δ, δ(|r| − ½δ) beyond (same shape as the inputs)."""
-    if delta <= 0:
-        raise ValueError(f"huber delta must be positive, got {delta}")
-    r = (pred - target).abs()
-    return torch.where(r <= delta, 0.5 * r * r, delta * (r - 0.5 * delta))
 
 
 class FormulaGraphs:
@@ -244,42 +235,3 @@ def _record(tracker: Tracker, epoch: int, metrics: dict[str, float]) -> dict[str
     """Log ``metrics`` at step ``epoch`` and return them with an ``epoch`` entry."""
     tracker.log_metrics(metrics, step=epoch)
     return {"epoch": epoch, **metrics}
-
-
-def save_encoder(encoder: STLEncoder, cfg: EncoderConfig, signals: Sequence[str], path: Path | str) -> Path:
-    """Write {"weights": state_dict, "config": asdict(cfg), "signals": [...]} atomically to ``path``."""
-    if len(signals) != cfg.n_signals:
-        raise ValueError(f"config has n_signals={cfg.n_signals} but signals are {list(signals)}")
-    weights = {k: v.detach().cpu().clone() for k, v in encoder.state_dict().items()}
-    return save_checkpoint({"weights": weights, "config": asdict(cfg), "signals": list(signals)}, path)
-
-
-def load_encoder(
-    path: Path | str, expected_cfg: EncoderConfig | None = None, expected_signals: Sequence[str] | None = None
-) -> STLEncoder:
-    """Rebuild the encoder of a :func:`save_encoder` checkpoint (loaded with weights_only=True).
-
-    With ``expected_cfg`` (the current params) or ``expected_signals``, a checkpoint written with
-    other values raises a ValueError naming each differing key.
-    """
-    state = load_checkpoint(path, STAGE)
-    saved = dict(state["config"])
-    fields = set(asdict(EncoderConfig()))
-    if set(saved) != fields:
-        raise ValueError(f"{path}: checkpoint config keys {sorted(saved)} are not EncoderConfig's {sorted(fields)}")
-    if expected_cfg is not None:
-        wanted = asdict(expected_cfg)
-        diff = [f"{k} (checkpoint {saved[k]}, params {wanted[k]})" for k in sorted(fields) if saved[k] != wanted[k]]
-        if diff:
-            raise ValueError(
-                f"checkpoint config differs from the params in: {', '.join(diff)}; {path} was written with other "
-                f"encoder params: rerun `dvc repro {STAGE}`"
-            )
-    if expected_signals is not None and list(expected_signals) != list(state["signals"]):
-        raise ValueError(
-            f"checkpoint signals differ from the params: checkpoint {list(state['signals'])}, "
-            f"params {list(expected_signals)}; rerun `dvc repro {STAGE}`"
-        )
-    encoder = STLEncoder(EncoderConfig(**saved))
-    encoder.load_state_dict(state["weights"])
-    return encoder

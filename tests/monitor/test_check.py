@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lvla.monitor import episode_signals, robustness_matrix, robustness_table, rtamt_spot_check
+from lvla.monitor.check import robustness_matrix, rtamt_spot_check
+from lvla.monitor.episodes import episode_signals
+from lvla.monitor.tables import robustness_table
 
 
 def test_short_flights_hold_their_final_state():

@@ -1,0 +1,63 @@
+"""CRATE over many instances: specs from params sections, one fan-out task per (warehouse, task)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from lvla.crate.admissible import check
+from lvla.crate.model import Instance, Trajectory
+from lvla.crate.plan import CrateSpec, plan_instance
+from lvla.crate.qp import QPSettings
+from lvla.crate.quiet import native_stdout_silenced
+from lvla.parallel import fan_out
+
+COUNT_KEYS = ("routes_found", "corridors_discarded", "qp_draws", "qp_infeasible", "qp_inaccurate", "trajectories_kept")
+
+
+def crate_spec(section: Any, rate_hz: float) -> CrateSpec:
+    """The :class:`CrateSpec` of a ``crate`` params section (:class:`lvla.config.CrateConfig`)."""
+    c = section
+    qp = QPSettings(c.degree, c.attractor_weight, c.v_max, c.a_max, c.solver.eps, c.solver.eps_retry,
+                    c.solver.max_iter, c.solver.box_margin, c.solver.limit_margin)  # fmt: skip
+    return CrateSpec(
+        margin=c.margin, clearance=c.clearance, grid_step=c.grid_step, connect_radius=c.connect_radius,
+        n_routes=c.n_routes, route_penalty=c.route_penalty, growth_step=c.growth_step,
+        max_box_extent=c.max_box_extent, timings_per_route=c.timings_per_route, draws_per_timing=c.draws_per_timing,
+        sigma=c.sigma, duration_range=tuple(c.duration_range), t_max=c.t_max, dirichlet_kappa=c.dirichlet_kappa,
+        rate_hz=rate_hz, max_trajectories=c.max_trajectories_per_task, qp=qp,
+    )  # fmt: skip
+
+
+def instance_for(warehouse: Any, task: Any) -> Instance:
+    """The problem instance of one NL task in one warehouse (:mod:`lvla.scenes` objects)."""
+    workspace = np.array([warehouse.workspace_lo, warehouse.workspace_hi], dtype=float)
+    return Instance(
+        warehouse.env_id, task.task_id, workspace, warehouse.obstacle_boxes, warehouse.start_box,
+        warehouse.target_boxes[list(task.target_ids)],
+    )  # fmt: skip
+
+
+def plan_and_check(item: tuple[Instance, CrateSpec, int]) -> tuple[list[Trajectory], dict[str, int]]:
+    """One fan-out task: plan an instance and certify every trajectory (raises AdmissibilityError)."""
+    instance, spec, seed = item
+    with native_stdout_silenced():
+        trajectories, counts = plan_instance(instance, spec, seed)
+    for trajectory in trajectories:
+        check(trajectory, instance, spec)
+    return trajectories, counts
+
+
+def generate(
+    instances: Sequence[Instance], spec: CrateSpec, seed: int, **fan_out_options: Any
+) -> tuple[list[Trajectory], list[dict[str, Any]]]:
+    """All instances' trajectories (instance order, then draw order) and one counts row per instance."""
+    results = fan_out(plan_and_check, [(inst, spec, seed) for inst in instances], desc="crate", **fan_out_options)
+    trajectories = [t for trajs, _ in results for t in trajs]
+    summary = [
+        {"env_id": inst.env_id, "task_id": inst.task_id, **{k: int(counts.get(k, 0)) for k in COUNT_KEYS}}
+        for inst, (_, counts) in zip(instances, results, strict=True)
+    ]
+    return trajectories, summary
