@@ -1,9 +1,40 @@
-# The pipeline: one stage per paper step. Each stage reads only artifacts and its own params
-# sections and writes only its own outs (see DESIGN.md). Run with the project venv active.
+# The pipeline: one stage per paper step (docs/architecture.md). Run with the project venv active.
+# `art` is the one home of every artifact path: each stage's cmd passes the paths it reads and writes, and
+# the same names are its deps and outs. Code deps are each script's import closure (tests/test_stage_deps.py);
+# params are exactly what the stage reads, and the MLflow run records exactly these (pipeline/_common.py).
 # `orchestration` and `tracking` are in no stage's params: they change no result.
+vars:
+  - art:
+      bank: artifacts/formulas/bank.parquet
+      envs: artifacts/scenes/envs.parquet
+      tasks: artifacts/scenes/tasks.parquet
+      mjcf: artifacts/scenes/mjcf
+      trajectories: artifacts/crate/trajectories.parquet
+      crate_summary: artifacts/crate/summary.json
+      robustness: artifacts/monitor/robustness.parquet
+      frames: artifacts/render
+      groups: artifacts/curate/groups.parquet
+      demos: artifacts/curate/demos.parquet
+      pairs: artifacts/curate/pairs.parquet
+      pretrain: artifacts/curate/pretrain.parquet
+      entries: artifacts/curate/eval_entries.parquet
+      curate_stats: artifacts/curate/stats.json
+      encoder: artifacts/models/stl_encoder.pt
+      encoder_metrics: reports/metrics/pretrain_encoder.json
+      models: artifacts/models
+      train_metrics: reports/metrics/train
+      train_state: artifacts/train_state
+      eval: artifacts/eval
+      eval_metrics: reports/metrics
+      paper: paper/results.json
+      tables: reports/tables
+      figures: reports/figures
+      report_readme: reports/README.md
+      paired: reports/paired_comparisons.json
+
 stages:
   formulas:
-    cmd: python pipeline/formulas.py
+    cmd: python pipeline/formulas.py --bank ${art.bank}
     deps:
       - pipeline/_common.py
       - pipeline/formulas.py
@@ -20,10 +51,10 @@ stages:
       - stl
       - formulas
     outs:
-      - artifacts/formulas/bank.parquet
+      - ${art.bank}
 
   scenes:
-    cmd: python pipeline/scenes.py
+    cmd: python pipeline/scenes.py --envs ${art.envs} --tasks ${art.tasks} --mjcf ${art.mjcf}
     deps:
       - pipeline/_common.py
       - pipeline/scenes.py
@@ -41,12 +72,14 @@ stages:
       - seed
       - scenes
     outs:
-      - artifacts/scenes/envs.parquet
-      - artifacts/scenes/tasks.parquet
-      - artifacts/scenes/mjcf
+      - ${art.envs}
+      - ${art.tasks}
+      - ${art.mjcf}
 
   crate:
-    cmd: python pipeline/crate.py
+    cmd: >-
+      python pipeline/crate.py --envs ${art.envs} --tasks ${art.tasks}
+      --trajectories ${art.trajectories} --summary ${art.crate_summary}
     deps:
       - pipeline/_common.py
       - pipeline/crate.py
@@ -67,18 +100,18 @@ stages:
       - src/lvla/scenes/model.py
       - src/lvla/scenes/tables.py
       - src/lvla/seeds.py
-      - artifacts/scenes/envs.parquet
-      - artifacts/scenes/tasks.parquet
+      - ${art.envs}
+      - ${art.tasks}
     params:
       - seed
       - rate_hz
       - crate
     outs:
-      - artifacts/crate/trajectories.parquet
-      - artifacts/crate/summary.json
+      - ${art.trajectories}
+      - ${art.crate_summary}
 
   monitor:
-    cmd: python pipeline/monitor.py
+    cmd: python pipeline/monitor.py --trajectories ${art.trajectories} --bank ${art.bank} --robustness ${art.robustness}
     deps:
       - pipeline/_common.py
       - pipeline/monitor.py
@@ -96,17 +129,17 @@ stages:
       - src/lvla/stl/rtamt_backend.py
       - src/lvla/stl/syntax.py
       - src/lvla/stl/tables.py
-      - artifacts/crate/trajectories.parquet
-      - artifacts/formulas/bank.parquet
+      - ${art.trajectories}
+      - ${art.bank}
     params:
       - seed
       - stl
       - monitor
     outs:
-      - artifacts/monitor/robustness.parquet
+      - ${art.robustness}
 
   render:
-    cmd: python pipeline/render.py
+    cmd: python pipeline/render.py --trajectories ${art.trajectories} --mjcf ${art.mjcf} --frames ${art.frames}
     deps:
       - pipeline/_common.py
       - pipeline/render.py
@@ -120,16 +153,19 @@ stages:
       - src/lvla/sim/model.py
       - src/lvla/sim/render.py
       - src/lvla/sim/tables.py
-      - artifacts/crate/trajectories.parquet
-      - artifacts/scenes/mjcf
+      - ${art.trajectories}
+      - ${art.mjcf}
     params:
       - render
       - sim.heading_smoothing
     outs:
-      - artifacts/render
+      - ${art.frames}
 
   curate:
-    cmd: python pipeline/curate.py
+    cmd: >-
+      python pipeline/curate.py --trajectories ${art.trajectories} --envs ${art.envs}
+      --robustness ${art.robustness} --bank ${art.bank} --groups ${art.groups} --demos ${art.demos}
+      --pairs ${art.pairs} --pretrain ${art.pretrain} --entries ${art.entries} --stats ${art.curate_stats}
     deps:
       - pipeline/_common.py
       - pipeline/curate.py
@@ -148,23 +184,25 @@ stages:
       - src/lvla/scenes/tables.py
       - src/lvla/seeds.py
       - src/lvla/stl/tables.py
-      - artifacts/crate/trajectories.parquet
-      - artifacts/scenes/envs.parquet
-      - artifacts/monitor/robustness.parquet
-      - artifacts/formulas/bank.parquet
+      - ${art.trajectories}
+      - ${art.envs}
+      - ${art.robustness}
+      - ${art.bank}
     params:
       - seed
       - curate
     outs:
-      - artifacts/curate/groups.parquet
-      - artifacts/curate/demos.parquet
-      - artifacts/curate/pairs.parquet
-      - artifacts/curate/pretrain.parquet
-      - artifacts/curate/eval_entries.parquet
-      - artifacts/curate/stats.json
+      - ${art.groups}
+      - ${art.demos}
+      - ${art.pairs}
+      - ${art.pretrain}
+      - ${art.entries}
+      - ${art.curate_stats}
 
   pretrain_encoder:
-    cmd: python pipeline/pretrain_encoder.py
+    cmd: >-
+      python pipeline/pretrain_encoder.py --pretrain ${art.pretrain} --bank ${art.bank}
+      --trajectories ${art.trajectories} --encoder ${art.encoder} --metrics ${art.encoder_metrics}
     deps:
       - pipeline/_common.py
       - pipeline/pretrain_encoder.py
@@ -184,24 +222,30 @@ stages:
       - src/lvla/stl/tables.py
       - src/lvla/train/huber.py
       - src/lvla/train/pretrain.py
-      - artifacts/curate/pretrain.parquet
-      - artifacts/formulas/bank.parquet
-      - artifacts/crate/trajectories.parquet
+      - src/lvla/train/pretrain_data.py
+      - ${art.pretrain}
+      - ${art.bank}
+      - ${art.trajectories}
     params:
       - seed
       - stl
       - encoder
       - monitor.episode_steps
     outs:
-      - artifacts/models/stl_encoder.pt
+      - ${art.encoder}
     metrics:
-      - reports/metrics/pretrain_encoder.json:
+      - ${art.encoder_metrics}:
           cache: false
 
   train:
     foreach: ${train.methods}
     do:
-      cmd: python pipeline/train.py ${key}
+      cmd: >-
+        python pipeline/train.py ${key} --frames ${art.frames} --trajectories ${art.trajectories}
+        --tasks ${art.tasks} --bank ${art.bank} --demos ${art.demos} --pairs ${art.pairs}
+        --init ${item.init_artifact} --stl-encoder ${item.encoder_artifact} --encoder ${art.encoder}
+        --checkpoint ${art.models}/${key}.pt --metrics ${art.train_metrics}/${key}.json
+        --state ${art.train_state}/${key}.pt
       deps:
         - pipeline/_common.py
         - pipeline/train.py
@@ -236,39 +280,44 @@ stages:
         - src/lvla/train/losses.py
         - src/lvla/train/methods.py
         - src/lvla/train/objectives.py
-        - artifacts/render
-        - artifacts/crate/trajectories.parquet
-        - artifacts/scenes/tasks.parquet
-        - artifacts/formulas/bank.parquet
-        - artifacts/curate/demos.parquet
-        - artifacts/curate/pairs.parquet
+        - ${art.frames}
+        - ${art.trajectories}
+        - ${art.tasks}
+        - ${art.bank}
+        - ${art.demos}
+        - ${art.pairs}
         - ${item.init_artifact}
         - ${item.encoder_artifact}
       params:
         - seed
         - stl
         - policy
-        - encoder
+        - encoder.architecture
         - render.resolution
         - monitor.episode_steps
         - train.common
+        - train.objectives.${item.objective}
         - train.methods.${key}
       outs:
-        - artifacts/models/${key}.pt
+        - ${art.models}/${key}.pt
       metrics:
-        - reports/metrics/train/${key}.json:
+        - ${art.train_metrics}/${key}.json:
             cache: false
 
   eval:
     foreach: ${train.methods}
     do:
-      cmd: python pipeline/eval.py ${key}
+      cmd: >-
+        python pipeline/eval.py ${key} --checkpoint ${art.models}/${key}.pt --entries ${art.entries}
+        --envs ${art.envs} --tasks ${art.tasks} --mjcf ${art.mjcf} --bank ${art.bank}
+        --rollouts ${art.eval}/${key}/rollouts.parquet --summary ${art.eval_metrics}/${key}.json
       deps:
         - pipeline/_common.py
         - pipeline/eval.py
         - src/lvla/artifacts.py
         - src/lvla/curate/tables.py
         - src/lvla/errors.py
+        - src/lvla/evaluate/entries.py
         - src/lvla/evaluate/jobs.py
         - src/lvla/evaluate/metrics.py
         - src/lvla/evaluate/rollout.py
@@ -294,12 +343,12 @@ stages:
         - src/lvla/stl/robustness.py
         - src/lvla/stl/syntax.py
         - src/lvla/stl/tables.py
-        - artifacts/models/${key}.pt
-        - artifacts/curate/eval_entries.parquet
-        - artifacts/scenes/envs.parquet
-        - artifacts/scenes/tasks.parquet
-        - artifacts/scenes/mjcf
-        - artifacts/formulas/bank.parquet
+        - ${art.models}/${key}.pt
+        - ${art.entries}
+        - ${art.envs}
+        - ${art.tasks}
+        - ${art.mjcf}
+        - ${art.bank}
       params:
         - seed
         - rate_hz
@@ -309,13 +358,17 @@ stages:
         - monitor.episode_steps
         - eval
       outs:
-        - artifacts/eval/${key}/rollouts.parquet
+        - ${art.eval}/${key}/rollouts.parquet
       metrics:
-        - reports/metrics/${key}.json:
+        - ${art.eval_metrics}/${key}.json:
             cache: false
 
   report:                    # outputs are small and kept in git (cache: false) so they can be read on the forge
-    cmd: python pipeline/report.py
+    cmd: >-
+      python pipeline/report.py --paper ${art.paper} --eval ${art.eval} --entries ${art.entries}
+      --stats ${art.curate_stats} --trajectories ${art.trajectories} --bank ${art.bank} --envs ${art.envs}
+      --tasks ${art.tasks} --tables ${art.tables} --figures ${art.figures} --readme ${art.report_readme}
+      --paired ${art.paired}
     deps:
       - pipeline/_common.py
       - pipeline/report.py
@@ -327,6 +380,7 @@ stages:
       - src/lvla/evaluate/metrics.py
       - src/lvla/evaluate/tables.py
       - src/lvla/report/figures.py
+      - src/lvla/report/plotting.py
       - src/lvla/report/readme.py
       - src/lvla/report/summary.py
       - src/lvla/report/tables.py
@@ -338,27 +392,27 @@ stages:
       - src/lvla/sim/model.py
       - src/lvla/sim/render.py
       - src/lvla/stl/tables.py
-      - paper/results.json
-      - artifacts/eval         # every eval@<method> rollouts file
-      - reports/metrics        # every eval@<method> summary (and the train/pretrain metrics)
-      - artifacts/curate/eval_entries.parquet
-      - artifacts/curate/stats.json
-      - artifacts/crate/trajectories.parquet
-      - artifacts/formulas/bank.parquet
-      - artifacts/scenes/envs.parquet
-      - artifacts/scenes/tasks.parquet
+      - ${art.paper}
+      - ${art.eval}          # every eval@<method>'s rollouts (the report recomputes their summaries)
+      - ${art.entries}
+      - ${art.curate_stats}
+      - ${art.trajectories}
+      - ${art.bank}
+      - ${art.envs}
+      - ${art.tasks}
     params:
       - seed
-      - eval
+      - eval.bootstrap_resamples
+      - eval.confidence
       - report
       - train.methods
     outs:
-      - reports/tables:
+      - ${art.tables}:
           cache: false
-      - reports/figures:
+      - ${art.figures}:
           cache: false
-      - reports/README.md:
+      - ${art.report_readme}:
           cache: false
     metrics:
-      - reports/paired_comparisons.json:
+      - ${art.paired}:
           cache: false

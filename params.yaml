@@ -121,20 +121,22 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
     initial_states: 5        # closed-loop rollouts per entry
     max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial
 
-encoder:                     # stage `pretrain_encoder`: the STL syntax-graph encoder, pre-trained on S_pre
-  width: 64                  # GCN width
-  layers: 3                  # GCNConv rounds, child -> parent
-  out_dim: 64                # E_STL(φ) dimension
-  time_scale: 100.0          # temporal bounds divided by this (steps)
-  threshold_scale: 5.0       # thresholds divided by this (m)
-  traj_width: 64             # E_traj (discarded after pre-training)
-  head_width: 128            # g_ψ (discarded after pre-training)
-  epochs: 8
-  batch_size: 256
-  lr: 0.001
-  weight_decay: 0.0001
-  huber_delta: 1.0           # δ
-  rho_scale: 1.0             # c in tanh(ρ / c) (m)
+encoder:                     # the STL syntax-graph encoder E_STL
+  architecture:              # read by pretrain_encoder and by every train@<method> (the policy embeds it)
+    width: 64                # GCN width
+    layers: 3                # GCNConv rounds, child -> parent
+    out_dim: 64              # E_STL(φ) dimension
+    time_scale: 100.0        # temporal bounds divided by this (steps)
+    threshold_scale: 5.0     # thresholds divided by this (m)
+  pretrain:                  # stage `pretrain_encoder` only: robust-semantics pre-training on S_pre
+    traj_width: 64           # E_traj (discarded after pre-training)
+    head_width: 128          # g_ψ (discarded after pre-training)
+    epochs: 8
+    batch_size: 256
+    lr: 0.001
+    weight_decay: 0.0001
+    huber_delta: 1.0         # δ
+    rho_scale: 1.0           # c in tanh(ρ / c) (m)
 
 policy:                      # the π0.5-shaped policy; frames at render.resolution
   width: 128
@@ -157,7 +159,7 @@ policy:                      # the π0.5-shaped policy; frames at render.resolut
   lora_expert_alpha: 32.0
 
 train:                       # stages train@<method> (lvla.train.methods): one DVC foreach over `methods`
-  common:
+  common:                    # every method's optimisation
     batch_size: 32
     lr: 0.0003
     warmup: 50
@@ -165,15 +167,19 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     grad_clip: 1.0
     save_every: 200          # resumable state every this many steps
     log_every: 10
-    smooth_beta: 10.0        # inverse temperature of the smooth robustness ρ̃
-    ipo_beta: 20.0           # β
-    ipo_margin: 1.0          # c
-    ipo_delta: 1.0           # δ'
-    anchor_weight: 1.0       # λ
-    windows: 4               # |W_i| windows per pair
-    pairs_per_step: 8
-    validation_pairs: 0.1    # fraction of P held out for the Δ > 0 check
-  methods:                   # *_artifact: the method's DVC dependencies (validated against init / encoder)
+  objectives:                # per objective: train@<method> depends only on its method's objective
+    flow_matching: {}
+    smooth:
+      beta: 10.0             # inverse temperature of the smooth robustness ρ̃
+    ipo:
+      beta: 20.0             # β
+      margin: 1.0            # c
+      delta: 1.0             # δ'
+      anchor_weight: 1.0     # λ
+      windows: 4             # |W_i| windows per pair
+      pairs_per_step: 8
+      validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
+  methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 3000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet, encoder_artifact: artifacts/crate/trajectories.parquet}
@@ -220,4 +226,8 @@ eval:                        # stages eval@<method>: closed-loop rollouts of eve
   confidence: 0.95
 
 report:                      # stage `report`: tables and figures, ours beside the paper's (paper/results.json)
-  rollout_examples: 3        # entries drawn with base vs logic_vla closed-loop rollouts over the scene
+  comparisons:               # paired differences a − b in STL Sat on the same rollouts
+    - [logic_vla, stl_sft]
+    - [logic_vla, base]
+  example_methods: [base, logic_vla]   # drawn over the scene, entries where the second gains most first
+  rollout_examples: 3

@@ -1,42 +1,108 @@
-"""Wiring shared by the stage entry points: params, tracker, one clear error per failure."""
+"""Wiring shared by the stage scripts: paths from the command line, params as dvc.yaml lists them, one MLflow
+run per stage, and one line (no traceback) for every error a user can cause.
+
+dvc.yaml is the one home of every artifact path (its ``vars``): a stage's ``cmd`` passes each path it reads
+or writes as ``--name path``, so a script holds no path literal. The params a stage records in MLflow (and
+hashes into its ``lvla.params_hash`` tag) are exactly its DVC ``params:``, read from dvc.yaml here.
+"""
 
 from __future__ import annotations
 
+import argparse
+import re
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
+import yaml
+
 from lvla import config
-from lvla.errors import LvlaError
-from lvla.tracking import stage_tracker
+from lvla.errors import LvlaError, ParamsError
+from lvla.tracking import Tracker, stage_tracker
 
 PARAMS_FILE = Path("params.yaml")
+DVC_FILE = Path("dvc.yaml")
+_REFERENCE = re.compile(r"\$\{([^}]+)\}")
+
+Body = Callable[[config.Params, Tracker, SimpleNamespace], str]
 
 
-def run_stage(stage: str, sections: tuple[str, ...], body: Callable[[config.Params, Any], str]) -> None:
-    """Load params, open the stage's MLflow run, call ``body(params, tracker)``, print its summary.
+def stage_io(argv: Sequence[str], paths: Sequence[str], keyed: bool) -> SimpleNamespace:
+    """``--name path`` for each of ``paths`` (all required), and the foreach key first when ``keyed``."""
+    parser = argparse.ArgumentParser(description="a pipeline stage; run it with `dvc repro`, which passes these")
+    if keyed:
+        parser.add_argument("key", help="the foreach item (a method of train.methods)")
+    for name in paths:
+        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=Path, required=True)
+    return SimpleNamespace(**vars(parser.parse_args(list(argv))))
 
-    ``sections`` are the params sections the stage reads (its DVC ``params:``); they are
-    what the run records and hashes. ``body`` returns the one-line summary of the stage.
+
+def _lookup(context: Mapping[str, Any], dotted: str) -> Any:
+    node: Any = context
+    for part in dotted.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise KeyError(dotted)
+        node = node[part]
+    return node
+
+
+def _resolve(text: str, context: Mapping[str, Any]) -> str:
+    """dvc.yaml's ``${a.b}`` interpolation of a string from ``context``."""
+    return _REFERENCE.sub(lambda m: str(_lookup(context, m.group(1))), text)
+
+
+def dvc_params(stage: str, params: Mapping[str, Any], dvc_file: Path = DVC_FILE) -> list[str]:
+    """The dotted params keys dvc.yaml lists for ``stage`` (``train@base`` resolves its foreach item)."""
+    stages = yaml.safe_load(dvc_file.read_text())["stages"]
+    group, _, key = stage.partition("@")
+    if group not in stages:
+        raise ParamsError(f"{dvc_file}: no stage {group!r}; known: {sorted(stages)}")
+    definition, context = stages[group], dict(params)
+    if "foreach" in definition:
+        items = _lookup(params, _REFERENCE.fullmatch(definition["foreach"]).group(1))
+        if key not in items:
+            raise ParamsError(f"{dvc_file}: stage {group!r} has no item {key!r}; known: {sorted(items)}")
+        context |= {"key": key, "item": items[key]}
+        definition = definition["do"]
+    return [_resolve(str(p), context) for p in definition.get("params", [])]
+
+
+def logged_params(keys: Sequence[str], params: Mapping[str, Any]) -> dict[str, Any]:
+    """The nested mapping of exactly ``keys`` (dotted) with their values: what MLflow records and hashes."""
+    out: dict[str, Any] = {}
+    for dotted in keys:
+        *parents, leaf = dotted.split(".")
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = _lookup(params, dotted)
+    return out
+
+
+def run_stage(stage: str, body: Body, paths: Sequence[str], keyed: bool = False) -> None:
+    """Parse the stage's paths, load params, open its MLflow run, call ``body(params, tracker, io)``.
+
+    ``io`` has one Path per name of ``paths`` (and ``io.key`` for a foreach stage, which is then
+    ``<stage>@<key>``); ``body`` returns the one-line summary the stage prints.
     """
+    io = stage_io(sys.argv[1:], paths, keyed)
+    name = f"{stage}@{io.key}" if keyed else stage
     started = time.perf_counter()
     try:
         params = config.load(PARAMS_FILE)
         everything = params.model_dump(mode="json")
-        logged = {name: everything[name] for name in sections}
-        tracking = params.tracking
-        opened = stage_tracker(
-            stage, logged, uri=tracking.uri, experiment=tracking.experiment, enabled=tracking.enabled
-        )
-        with opened as tracker:
-            summary = body(params, tracker)
+        logged = logged_params(dvc_params(name, everything), everything)
+        t = params.tracking
+        with stage_tracker(name, logged, uri=t.uri, experiment=t.experiment, enabled=t.enabled) as tracker:
+            summary = body(params, tracker, io)
             tracker.log_metrics({"wall_time_s": time.perf_counter() - started})
     except LvlaError as err:  # its message says what is wrong and how to fix it: no traceback
-        print(f"stage {stage} failed: {err}", file=sys.stderr)
+        print(f"stage {name} failed: {err}", file=sys.stderr)
         raise SystemExit(1) from None
-    print(f"{stage}: {summary} ({time.perf_counter() - started:.1f} s)")
+    print(f"{name}: {summary} ({time.perf_counter() - started:.1f} s)")
 
 
 def fan_out_options(params: config.Params) -> dict[str, Any]:

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
-from typing import Any
+from types import SimpleNamespace
 
 import numpy as np
 from _common import run_stage
@@ -12,20 +11,18 @@ from _common import run_stage
 from lvla import config
 from lvla.artifacts import read_table, write_parquet
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
-from lvla.monitor.check import robustness_matrix, rtamt_spot_check
+from lvla.monitor.check import require_rtamt_agreement, robustness_matrix, rtamt_spot_check
 from lvla.monitor.episodes import episode_signals
 from lvla.monitor.tables import ROBUSTNESS_SCHEMA, robustness_table
 from lvla.seeds import rng_for
 from lvla.stl.tables import BANK_SCHEMA
-
-TOLERANCE = 1e-9  # largest allowed |ρ - ρ_rtamt|
-OUT = Path("artifacts/monitor/robustness.parquet")
+from lvla.tracking import Tracker
 
 
-def monitor(params: config.Params, tracker: Any) -> str:
+def monitor(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     cfg, names = params.monitor, params.stl.signals
-    trajectories = read_table(Path("artifacts/crate/trajectories.parquet"), TRAJECTORIES_SCHEMA, "crate")
-    bank = read_table(Path("artifacts/formulas/bank.parquet"), BANK_SCHEMA, "formulas").to_pandas()
+    trajectories = read_table(io.trajectories, TRAJECTORIES_SCHEMA, "crate")
+    bank = read_table(io.bank, BANK_SCHEMA, "formulas").to_pandas()
     signals = episode_signals(column_arrays(trajectories, "position"), cfg.episode_steps)
     started = time.perf_counter()
     rho = robustness_matrix(signals, bank.text.tolist(), names, cfg.backend)
@@ -34,10 +31,9 @@ def monitor(params: config.Params, tracker: Any) -> str:
                              rng_for(params.seed, "monitor", "rtamt_check"))  # fmt: skip
     tracker.log_metrics({"evaluations": rho.size, "evaluations_per_s": rho.size / seconds, "rtamt_max_abs_diff": worst,
                          "satisfied_fraction": float((rho >= 0).mean())})  # fmt: skip
-    if worst > TOLERANCE:
-        raise AssertionError(f"monitor: robustness differs from rtamt by {worst:.3g} > {TOLERANCE} on a spot check")
+    require_rtamt_agreement(worst)
     traj_ids = trajectories.column("traj_id").to_numpy()
-    write_parquet(robustness_table(traj_ids, bank.formula_id.to_numpy(), rho), OUT, ROBUSTNESS_SCHEMA)
+    write_parquet(robustness_table(traj_ids, bank.formula_id.to_numpy(), rho), io.robustness, ROBUSTNESS_SCHEMA)
     return (
         f"{rho.size:,} robustness values ({len(traj_ids)} trajectories x {len(bank)} formulas) in {seconds:.1f} s "
         f"({rho.size / seconds:,.0f}/s), {np.mean(rho >= 0):.1%} satisfied, rtamt spot check max |diff| {worst:.1g}"
@@ -45,4 +41,4 @@ def monitor(params: config.Params, tracker: Any) -> str:
 
 
 if __name__ == "__main__":
-    run_stage("monitor", ("seed", "stl", "monitor"), monitor)
+    run_stage("monitor", monitor, paths=("trajectories", "bank", "robustness"))

@@ -2,22 +2,20 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
+from types import SimpleNamespace
 
-import numpy as np
-import pandas as pd
-import pyarrow as pa
 from _common import run_stage
 
 from lvla import config
-from lvla.artifacts import ArtifactError, read_json, read_parquet, read_table, write_json
+from lvla.artifacts import read_json, read_parquet, read_table, write_json
 from lvla.crate.tables import TRAJECTORIES_SCHEMA
 from lvla.curate.tables import ENTRIES_SCHEMA
-from lvla.evaluate.metrics import paired_difference
-from lvla.evaluate.tables import ROLLOUTS_SCHEMA
+from lvla.errors import ArtifactError
+from lvla.evaluate.metrics import summarize, summary_seed
+from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_path
 from lvla.report import figures
 from lvla.report.readme import report_readme
+from lvla.report.summary import dataset_counts, paired_comparisons
 from lvla.report.tables import (
     MAIN_METHODS,
     SPLITS,
@@ -28,109 +26,47 @@ from lvla.report.tables import (
     write_table,
 )
 from lvla.report.tasks_figure import warehouse_tasks_figure
-from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
-from lvla.seeds import derive_seed
+from lvla.scenes.tables import read_scenes
 from lvla.stl.tables import BANK_SCHEMA
+from lvla.tracking import Tracker
 
-ART, REPORTS = Path("artifacts"), Path("reports")
-PAPER = Path("paper/results.json")
-
-
-def _paper() -> dict:
-    if not PAPER.is_file():
-        raise ArtifactError(f"missing {PAPER}: the paper's printed numbers are part of the repository; restore it "
-                            "with `git checkout -- paper/results.json`")  # fmt: skip
-    return read_json(PAPER, "the repository (git checkout)")
+PATHS = ("paper", "eval", "entries", "stats", "trajectories", "bank", "envs", "tasks", "tables", "figures", "readme",
+         "paired")  # fmt: skip
 
 
-def _evaluations(methods: list[str]) -> tuple[dict, dict[str, pd.DataFrame]]:
-    metrics = {m: read_json(REPORTS / "metrics" / f"{m}.json", f"eval@{m}") for m in methods}
-    rollouts = {m: read_parquet(ART / "eval" / m / "rollouts.parquet", ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
-    return metrics, rollouts
-
-
-def _dataset_counts(entries: pd.DataFrame, bank: pd.DataFrame, trajectories: pa.Table) -> dict[str, float]:
-    """Our values of the paper's dataset_counts keys."""
-    stats = read_json(ART / "curate/stats.json", "curate")["ours"]
-    counts = {"trajectories_D": len(trajectories), "environments": len(set(trajectories.column("env_id").to_pylist())),
-              "nl_tasks": len(set(trajectories.column("task_id").to_pylist())),
-              "structural_templates": bank.structure_id.nunique(),
-              "held_out_structures": bank.query("split == 'unseen_structure'").structure_id.nunique(),
-              "formula_groups": stats["formula_groups"], "distinct_formulas_in_groups": stats["distinct_formulas"],
-              "structures_in_groups": stats["structures"], "satisfying_rollouts_D_plus": stats["satisfying_rollouts"],
-              "satisfying_with_counterexample": stats["satisfying_with_counterexample"],
-              "preference_pairs_P": stats["preference_pairs"],
-              "unseen_structure_formulas": entries.query("split == 'unseen_structure'").formula_id.nunique(),
-              "initial_states_per_entry": int(np.median([len(s) for s in entries.initial_states]))}  # fmt: skip
-    for split in SPLITS:
-        counts[f"eval_entries_{split}"] = int((entries.split == split).sum())
-    return counts
-
-
-def _paired(rollouts: dict[str, pd.DataFrame], params: config.Params) -> dict:
-    """logic_vla − stl_sft and logic_vla − base in STL sat (points), per split and overall, same entries and starts."""
-    out, e = {}, params.eval
-    for other in ("stl_sft", "base"):
-        a, b = rollouts["logic_vla"], rollouts[other]
-        seed = derive_seed(params.seed, "report", "paired", other) % 2**32
-        per = {"all": paired_difference(a, b, seed, "stl_sat", e.bootstrap_resamples, e.confidence)}
-        for split in SPLITS:
-            per[split] = paired_difference(a[a.split == split], b[b.split == split], seed, "stl_sat",
-                                           e.bootstrap_resamples, e.confidence)  # fmt: skip
-        out[f"logic_vla_vs_{other}"] = per
-    return out
-
-
-def _scene(art: Path) -> tuple[dict, dict]:
-    warehouses = {w.env_id: w for w in warehouses_from_table(read_table(art / "scenes/envs.parquet", ENVS_SCHEMA,
-                                                                        "scenes"))}  # fmt: skip
-    tasks = {(t.env_id, t.task_id): t for t in tasks_from_table(read_table(art / "scenes/tasks.parquet",
-                                                                          TASKS_SCHEMA, "scenes"))}  # fmt: skip
-    return warehouses, tasks
-
-
-def _examples(entries: pd.DataFrame, rollouts: dict, warehouses: dict, tasks: dict, texts: dict, n: int) -> list:
-    """``n`` entries, preferring those where Logic-VLA satisfies more often than base (deterministic order)."""
-    base, lv = (rollouts[m].groupby("entry_id").stl_sat.mean() for m in ("base", "logic_vla"))
-    gain = (lv - base).sort_values(ascending=False, kind="stable")
-    out = []
-    for entry_id in gain.index[:n]:
-        row = entries.set_index("entry_id").loc[entry_id]
-        runs = {}
-        for m in ("base", "logic_vla"):
-            mine = rollouts[m][rollouts[m].entry_id == entry_id]
-            runs[m] = [(np.asarray(t.tolist()), rho) for t, rho in zip(mine.trajectory, mine.rho, strict=True)]
-        out.append({"warehouse": warehouses[int(row.env_id)], "task": tasks[(int(row.env_id), int(row.task_id))],
-                    "formula": texts[int(row.formula_id)], "split": row.split, "paths": runs})  # fmt: skip
-    return out
-
-
-def report(params: config.Params, tracker: Any) -> str:
-    methods = list(params.train.methods)
-    paper = _paper()
-    metrics, rollouts = _evaluations(methods)
-    entries = read_table(ART / "curate/eval_entries.parquet", ENTRIES_SCHEMA, "curate").to_pandas()
-    bank = read_table(ART / "formulas/bank.parquet", BANK_SCHEMA, "formulas").to_pandas()
-    trajectories = read_table(ART / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
+def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
+    if not io.paper.is_file():
+        raise ArtifactError(f"missing {io.paper}: the paper's printed numbers are part of the repository; restore it "
+                            f"with `git checkout -- {io.paper}`")  # fmt: skip
+    paper, methods, e = read_json(io.paper, "the repository (git checkout)"), list(params.train.methods), params.eval
+    rollouts = {m: read_parquet(rollouts_path(io.eval, m), ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
+    # The summaries eval@<method> writes, recomputed from its rollouts with the same seed: one source of truth.
+    metrics = {
+        m: summarize(r, summary_seed(params.seed), e.bootstrap_resamples, e.confidence) for m, r in rollouts.items()
+    }
+    entries = read_table(io.entries, ENTRIES_SCHEMA, "curate").to_pandas()
+    bank = read_table(io.bank, BANK_SCHEMA, "formulas").to_pandas()
+    trajectories = read_table(io.trajectories, TRAJECTORIES_SCHEMA, "crate")
+    counts = dataset_counts(entries, bank, trajectories, read_json(io.stats, "curate")["ours"])
     try:
         tables = [main_table(metrics, paper), safety_table(metrics, paper), *ablation_tables(metrics, paper),
-                  dataset_table(_dataset_counts(entries, bank, trajectories), paper)]  # fmt: skip
+                  dataset_table(counts, paper)]  # fmt: skip
     except KeyError as err:
         raise ArtifactError(f"report: {err.args[0]}") from None
-    written = [p for t in tables for p in write_table(t, REPORTS / "tables")]
-    paired = _paired(rollouts, params)
-    write_json(paired, REPORTS / "paired_comparisons.json")
-    warehouses, tasks = _scene(ART)
-    texts = dict(zip(bank.formula_id, bank.text, strict=True))
-    fig = REPORTS / "figures"
-    pictures = [warehouse_tasks_figure(warehouses[min(warehouses)], tasks.values(), trajectories, fig / "tasks.png"),
-                figures.ablation_bars(metrics, paper, fig / "ablations.png"),
-                figures.rho_histograms({m: rollouts[m] for m in methods}, fig / "rho_histograms.png"),
-                figures.rollouts_figure(_examples(entries, rollouts, warehouses, tasks, texts,
-                                                  params.report.rollout_examples), fig / "rollouts.png")]  # fmt: skip
-    report_readme(REPORTS / "README.md", tables, metrics, paired, pictures, params.eval.confidence)
+    written = [p for t in tables for p in write_table(t, io.tables)]
+    paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence)
+    write_json(paired, io.paired)
+    scenes, texts = read_scenes(io.envs, io.tasks), dict(zip(bank.formula_id, bank.text, strict=True))
+    examples = figures.rollout_examples(entries, rollouts, scenes, texts, params.report.example_methods,
+                                        params.report.rollout_examples)  # fmt: skip
+    first = scenes.warehouses[min(scenes.warehouses)]
+    pictures = [warehouse_tasks_figure(first, scenes.tasks.values(), trajectories, io.figures / "tasks.png"),
+                figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
+                figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
+                figures.rollouts_figure(examples, io.figures / "rollouts.png")]  # fmt: skip
+    report_readme(io.readme, tables, io.tables, metrics, paired, pictures, e.confidence)
     tracker.log_metrics({f"{k}/{s}": v["difference"] for k, per in paired.items() for s, v in per.items()})
-    for path in [*written, *pictures, REPORTS / "README.md"]:
+    for path in [*written, *pictures, io.readme]:
         tracker.log_artifact(path)
     lv = metrics["logic_vla"]
     sat = ", ".join(f"{s} {lv[s]['stl_sat']:.1f}%" for s in SPLITS if s in lv)
@@ -140,4 +76,4 @@ def report(params: config.Params, tracker: Any) -> str:
 
 
 if __name__ == "__main__":
-    run_stage("report", ("seed", "eval", "report", "train"), report)
+    run_stage("report", report, paths=PATHS)

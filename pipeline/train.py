@@ -2,127 +2,84 @@
 
 from __future__ import annotations
 
-import hashlib
-import sys
-import time
 from dataclasses import asdict
-from functools import partial
 from pathlib import Path
-from typing import Any
+from types import SimpleNamespace
 
-import numpy as np
 import torch
 from _common import run_stage
 
 from lvla import config
-from lvla.artifacts import read_table, write_json
-from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
-from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
+from lvla.artifacts import write_json
+from lvla.errors import ParamsError
 from lvla.models.checkpoint import save_policy
-from lvla.models.policy import policy_config
+from lvla.models.policy import PolicyConfig
 from lvla.models.processor import Processor
-from lvla.scenes.tables import TASKS_SCHEMA
 from lvla.seeds import derive_seed
-from lvla.stl.tables import BANK_SCHEMA
-from lvla.tracking import params_hash
-from lvla.train.data import Demonstrations, bc_samples, fit_normalizer, load_frames, sft_samples
-from lvla.train.loop import LoopSettings, train_loop
-from lvla.train.methods import MethodSpec, build_policy, method_config
-from lvla.train.objectives import ObjectiveSettings, flow_matching_step, ipo_step, preference_fractions, smooth_step
+from lvla.tracking import Tracker
+from lvla.train.data import bc_samples, fit_normalizer, read_d_plus, read_demonstrations, split_pairs
+from lvla.train.loop import LoopConfig, fingerprint, train_loop
+from lvla.train.methods import MethodConfig, build_policy, method_policy_config
+from lvla.train.objectives import ObjectiveConfig, preference_fractions, step_for
 
-ART = Path("artifacts")
-MODELS = ART / "models"
-
-
-def _demonstrations(params: config.Params, chunk: int) -> Demonstrations:
-    table = read_table(ART / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
-    ids = table.column("traj_id").to_pylist()
-    tasks = {(t["env_id"], t["task_id"]): t["instruction"]
-             for t in read_table(ART / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes").to_pylist()}  # fmt: skip
-    keys = zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(), strict=True)
-    bank = read_table(ART / "formulas/bank.parquet", BANK_SCHEMA, "formulas").to_pandas()
-    index, ego, room, states = load_frames(ART / "render", params.render.resolution)
-    return Demonstrations(dict(zip(ids, column_arrays(table, "position"), strict=True)),
-                          {i: tasks[k] for i, k in zip(ids, keys, strict=True)}, index, ego, room, states,
-                          dict(zip(bank.formula_id, bank.text, strict=True)), chunk,
-                          params.monitor.episode_steps)  # fmt: skip
+PATHS = ("frames", "trajectories", "tasks", "bank", "demos", "pairs", "init", "stl_encoder", "encoder", "checkpoint",
+         "metrics", "state")  # fmt: skip
 
 
-def _pairs(params: config.Params) -> tuple[np.ndarray, np.ndarray]:
-    """(train pairs, held-out pairs) as (pos, neg, formula) rows; held out by a seeded draw per pair id."""
-    pairs = read_table(ART / "curate/pairs.parquet", PAIRS_SCHEMA, "curate").to_pandas()
-    rows = pairs[["pos_traj_id", "neg_traj_id", "formula_id"]].to_numpy()
-    draw = np.array([derive_seed(params.seed, "train", "held_out_pair", p) / 2**64 for p in pairs.pair_id])
-    held = draw < params.train.common.validation_pairs
-    return rows[~held], rows[held]
+def _method(params: config.Params, io: SimpleNamespace) -> config.MethodParams:
+    """The method's params, its two input files checked against its ``init`` and ``encoder``."""
+    if io.key not in params.train.methods:
+        raise ParamsError(f"train.methods: no method {io.key!r}; known: {sorted(params.train.methods)}")
+    m = params.train.methods[io.key]
+    init = io.checkpoint.parent / f"{m.init}.pt" if m.init else io.trajectories
+    encoder = io.encoder if m.loads_pretrained_encoder else io.trajectories
+    for key, given, wanted in (("init_artifact", io.init, init), ("encoder_artifact", io.stl_encoder, encoder)):
+        if Path(given) != Path(wanted):  # the file a method starts from must be its DVC dependency, and only it
+            raise ParamsError(f"train.methods.{io.key}.{key}: must be {str(wanted)!r} for this method, got {given}")
+    return m
 
 
-def _fingerprint(params: config.Params, method: str) -> str:
-    """Params and init checkpoint bytes: a resumable state is reused only for the same inputs."""
-    spec = params.train.methods[method]
-    digest = hashlib.sha256(params_hash(params.model_dump(mode="json")).encode())
-    init = Path(spec.init_artifact)
-    if init.is_file() and init.suffix == ".pt":
-        digest.update(init.read_bytes())
-    return digest.hexdigest()[:16]
-
-
-def train(method: str, params: config.Params, tracker: Any) -> str:
-    if method not in params.train.methods:
-        raise config.ParamsError(f"train.methods: no method {method!r}; known: {sorted(params.train.methods)}")
-    m, common = params.train.methods[method], params.train.common
-    spec = MethodSpec(method, m.objective, m.data, m.init, m.spec_input, m.spec_location, m.encoder, m.steps,
-                      m.smooth_weight)  # fmt: skip
-    base_cfg = policy_config(params.policy, params.encoder, params.render.resolution, len(params.stl.signals))
-    cfg = method_config(spec, base_cfg)
-    seed = derive_seed(params.seed, "train", method) % 2**63
+def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
+    m = _method(params, io)
+    method, signals = MethodConfig.from_params(io.key, m), params.stl.signals
+    base = PolicyConfig.from_params(params.policy, params.encoder.architecture, params.render.resolution, len(signals))
+    cfg = method_policy_config(method, base)
+    seed = derive_seed(params.seed, "train", io.key) % 2**63
     device = torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    demos = _demonstrations(params, cfg.chunk)
-    policy, normalizer, reference = build_policy(spec, cfg, MODELS, seed)
-    if normalizer is None:  # base: statistics of all demonstrations
-        normalizer = fit_normalizer(demos)
+    demos = read_demonstrations(io.trajectories, io.tasks, io.bank, io.frames, params.render.resolution, cfg.chunk,
+                                params.monitor.episode_steps)  # fmt: skip
+    init = io.init if method.init else None
+    policy, normalizer, reference = build_policy(method, cfg, init, io.stl_encoder, seed)
+    normalizer = normalizer or fit_normalizer(demos)  # base: the statistics of all demonstrations
     policy.to(device)
-    processor = Processor(cfg, normalizer, params.stl.signals)
-    o = ObjectiveSettings(common.batch_size, m.smooth_weight, common.smooth_beta, common.ipo_beta, common.ipo_margin,
-                          common.ipo_delta, common.anchor_weight, common.windows, common.pairs_per_step)  # fmt: skip
-    step, extra = _step_fn(spec, policy, reference, processor, demos, params, o, device)
-    settings = LoopSettings(m.steps, common.lr, min(common.warmup, m.steps), common.weight_decay, common.grad_clip,
-                            common.save_every, common.log_every)  # fmt: skip
-    started = time.perf_counter()
-    final = train_loop(policy, step, settings, tracker, seed, ART / "train_state" / f"{method}.pt",
-                       _fingerprint(params, method), f"train@{method}")  # fmt: skip
-    metrics = {**final, "wall_time_s": time.perf_counter() - started, "steps": m.steps, **extra.get("before", {})}
     if reference is not None:
-        # The same draws as the "before" check, so before/after differ only by the trained weights.
-        after = preference_fractions(policy, reference, processor, demos, extra["held_out"], o, extra["check_seed"],
-                                     device)  # fmt: skip
-        metrics |= {f"held_out_{k}_after": v for k, v in after.items()}
-    save_policy(MODELS / f"{method}.pt", policy.cpu(), normalizer, extra={"method": asdict(spec)})
-    write_json(metrics, Path("reports/metrics/train") / f"{method}.json")
-    tracker.log_artifact(MODELS / f"{method}.pt")
-    tracker.log_dict(metrics, "final_metrics.json")
-    return f"{m.steps} steps in {metrics['wall_time_s']:.0f} s, final loss {final.get('loss', float('nan')):.4f}"
-
-
-def _step_fn(spec, policy, reference, processor, demos, params, o, device):  # noqa: ANN001, ANN202
-    """The step function of the method's objective, and what to report besides the losses."""
-    if spec.objective == "ipo":
-        pairs, held = _pairs(params)
-        if len(pairs) == 0:
-            raise config.ParamsError("train: no training pairs; lower train.common.validation_pairs")
-        seed = derive_seed(params.seed, "train", "held_out_check")
-        before = preference_fractions(policy, reference, processor, demos, held, o, seed, device)
-        extra = {"held_out": held, "check_seed": seed, "before": {f"held_out_{k}_before": v for k, v in before.items()}}
-        return partial(ipo_step, policy, reference, processor, demos, pairs, o, device=device), extra
-    if spec.data == "demonstrations":
-        samples = bc_samples(demos)
+        reference.to(device)
+    processor = Processor(cfg, normalizer, signals)
+    objective = ObjectiveConfig.from_params(params.train, m)
+    metrics: dict[str, float] = {}
+    if method.objective == "ipo":
+        data, held = split_pairs(io.pairs, params.seed, params.train.objectives.ipo.validation_pairs)
+        if len(data) == 0:
+            raise ParamsError("train: no training pairs; lower train.objectives.ipo.validation_pairs")
+        check = derive_seed(params.seed, "train", "held_out_check")  # the same windows and noise before and after
+        before = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
+        metrics |= {f"held_out_{k}_before": v for k, v in before.items()}
     else:
-        rows = read_table(ART / "curate/demos.parquet", DEMOS_SCHEMA, "curate").to_pylist()
-        samples = sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], demos)
-    fn = smooth_step if spec.objective == "smooth" else flow_matching_step
-    return partial(fn, policy, processor, demos, samples, o, device=device), {}
+        data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.demos, demos)
+    step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
+    loop = LoopConfig.from_params(params.train.common, method.steps)
+    resume = fingerprint(params.model_dump(mode="json"), init)
+    final = train_loop(policy, step, loop, tracker, seed, io.state, resume, f"train@{io.key}")
+    metrics |= {k: v for k, v in final.items() if k != "samples_per_s"} | {"steps": method.steps}
+    if reference is not None:
+        after = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
+        metrics |= {f"held_out_{k}_after": v for k, v in after.items()}
+    save_policy(io.checkpoint, policy.cpu(), normalizer, extra={"method": asdict(method)})
+    write_json(metrics, io.metrics)  # results only: run timings are in MLflow and in `lvla timings`
+    tracker.log_artifact(io.checkpoint)
+    tracker.log_dict(metrics, "final_metrics.json")
+    return f"{method.steps} steps, final loss {final.get('loss', float('nan')):.4f}"
 
 
 if __name__ == "__main__":
-    name = sys.argv[1] if len(sys.argv) > 1 else ""
-    run_stage(f"train@{name}", ("seed", "policy", "encoder", "train"), partial(train, name))
+    run_stage("train", train, paths=PATHS, keyed=True)

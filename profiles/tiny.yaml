@@ -1,6 +1,7 @@
 # Overlay on params.yaml for the end-to-end tests: every stage in seconds.
-orchestration:
-  workers: 2
+orchestration:              # the tiny stages are seconds long: fan out on one thread, no process start-up
+  runner: threads
+  workers: 1
 formulas:
   per_structure:
     train: 2
@@ -17,13 +18,15 @@ crate:
 monitor:
   rtamt_check_pairs: 20
 encoder:
-  width: 16
-  layers: 2
-  out_dim: 16
-  traj_width: 16
-  head_width: 32
-  epochs: 2
-  batch_size: 64
+  architecture:
+    width: 16
+    layers: 2
+    out_dim: 16
+  pretrain:
+    traj_width: 16
+    head_width: 32
+    epochs: 2
+    batch_size: 64
 policy:
   width: 32
   expert_width: 32
@@ -52,9 +55,11 @@ train:
     warmup: 2
     save_every: 3
     log_every: 2
-    windows: 2
-    pairs_per_step: 2
-    validation_pairs: 0.3
+  objectives:
+    ipo:
+      windows: 2
+      pairs_per_step: 2
+      validation_pairs: 0.3
   methods:
     base: {steps: 6}
     stl_sft: {steps: 4}

@@ -7,19 +7,6 @@ import os
 # MuJoCo picks its GL backend when first imported: headless EGL unless the caller chose otherwise.
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("LVLA_PROGRESS", "0")
-
-
-import pytest  # noqa: E402  (after the environment above)
-
-
-@pytest.fixture(scope="module")
-def one_torch_thread():
-    """One intra-op thread for a module (``pytestmark = pytest.mark.usefixtures("one_torch_thread")``):
-    its tensors are tiny, and on a busy 2-core machine OpenMP's spinning workers slow every op by an
-    order of magnitude."""
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+# One intra-op thread, for the tests and for the stages the e2e tests run: the suite's tensors are tiny, and on
+# a busy 2-core machine OpenMP's spinning workers slow every op by an order of magnitude.
+os.environ.setdefault("OMP_NUM_THREADS", "1")

@@ -26,9 +26,10 @@ RESULT_NEUTRAL = {
     "(no defaults, no transformed value: a stage sees exactly params.yaml, which DVC tracks)",
     "src/lvla/tracking.py": "tests/test_tracking.py::test_stage_outputs_do_not_depend_on_tracking "
     "(a stage writes the same bytes with tracking on and off)",
-    "src/lvla/parallel.py": "tests/e2e/test_reliability.py::test_data_stages_are_byte_identical_across_runs_runners"
-    "_workers_and_dask (the same bytes for every runner and worker count)",
-    "src/lvla/prefect_server.py": "as src/lvla/parallel.py (the Prefect server only hosts the fan-out's flow runs)",
+    "src/lvla/parallel.py": "tests/e2e/test_reliability.py::test_data_stages_are_byte_identical_across_runs_runners_"
+    "workers_and_dask (the same bytes for every runner and worker count)",
+    "src/lvla/prefect_server.py": "tests/e2e/test_reliability.py::test_data_stages_are_byte_identical_across_runs_"
+    "runners_workers_and_dask (the Prefect server only hosts the fan-out's flow runs)",
 }
 
 
@@ -42,10 +43,23 @@ def module_file(name: str) -> Path | None:
     return None
 
 
+def _runtime_nodes(tree: ast.AST) -> list[ast.AST]:
+    """Every node of ``tree`` outside ``if TYPE_CHECKING:`` blocks (imports for annotations never run)."""
+    out, todo = [], [tree]
+    while todo:
+        node = todo.pop()
+        out.append(node)
+        if isinstance(node, ast.If) and isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING":
+            todo.extend(node.orelse)
+            continue
+        todo.extend(ast.iter_child_nodes(node))
+    return out
+
+
 def _imported_names(path: Path) -> set[str]:
     """Every dotted name an import statement of ``path`` mentions (``from a import b`` gives a and a.b)."""
     names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+    for node in _runtime_nodes(ast.parse(path.read_text(), filename=str(path))):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):

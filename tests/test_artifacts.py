@@ -16,6 +16,7 @@ from lvla.artifacts import (
     read_json,
     read_parquet,
     save_checkpoint,
+    to_table,
     write_json,
     write_parquet,
 )
@@ -93,3 +94,23 @@ def test_checkpoint_round_trip_and_safe_load(tmp_path):
     (tmp_path / "cut.pt").write_bytes(path.read_bytes()[:50])
     with pytest.raises(ArtifactError, match="dvc repro train"):
         load_checkpoint(tmp_path / "cut.pt", stage="train")
+
+
+def test_the_same_checkpoint_state_gives_the_same_bytes(tmp_path):
+    state = {"weights": {"w": torch.arange(6.0).view(2, 3)}, "config": {"width": 3}}
+    a = save_checkpoint(state, tmp_path / "a.pt").read_bytes()
+    b = save_checkpoint({k: dict(v) for k, v in state.items()}, tmp_path / "b.pt").read_bytes()
+    assert a == b  # not named after the random temporary file
+
+
+def test_data_frames_with_numpy_list_cells_and_arrow_tables_convert_alike():
+    import numpy as np
+
+    schema = pa.schema([pa.field("id", pa.int16(), nullable=False),
+                        pa.field("starts", pa.list_(pa.list_(pa.float64(), 3)), nullable=False)])  # fmt: skip
+    frame = pd.DataFrame({"starts": [np.zeros((2, 3)), np.ones((1, 3))], "id": np.array([7, 8], dtype=np.int64)})
+    table = to_table(frame, schema)
+    assert table.schema == schema and table.column("starts").to_pylist()[1] == [[1.0, 1.0, 1.0]]
+    assert to_table(table, schema).equals(table)
+    with pytest.raises(ValueError, match="does not match its schema"):
+        to_table(frame.assign(id=[7, 2**20]), schema)  # does not fit int16

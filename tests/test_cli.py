@@ -45,3 +45,10 @@ def test_params_apply_refuses_an_invalid_profile(tmp_path, capsys):
     assert main(["params", "apply", str(profile), "--base", str(base)]) == 2
     assert base.read_text() == before
     assert "formulas.min_window" in capsys.readouterr().err
+
+
+def test_artifact_defaults_are_where_dvc_yaml_puts_them():
+    from lvla.cli import ARTIFACT_DEFAULTS
+
+    paths = yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"][0]["art"]
+    assert all(paths[name] == default for name, default in ARTIFACT_DEFAULTS.items())

@@ -10,6 +10,7 @@ import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pydantic import BaseModel
 
 from lvla import config
 
@@ -75,6 +76,8 @@ def test_wrong_type_names_the_dotted_key(path):
         (("scenes", "clearance"), 0.3, "scenes.clearance: 0.3 must be >= crate.margin"),
         (("scenes", "n_targets"), [3, 8], "scenes.n_targets: the low end must be >= 4"),
         (("scenes", "n_crates"), [4, 2], "scenes.n_crates: must have lo <= hi"),
+        (("scenes", "grid_step"), 0.0, "scenes.grid_step: Input should be greater than 0"),
+        (("scenes", "max_resamples"), 0, "scenes.max_resamples: Input should be greater than or equal to 1"),
         (("formulas", "thresholds", "z"), [0.2, 5.0], "formulas.thresholds.z: [0.2, 5.0] must lie inside the room"),
     ],
 )
@@ -153,3 +156,26 @@ def test_no_params_file_gives_a_traceback(edits):
 def test_any_top_level_document(document):
     with contextlib.suppress(config.ParamsError):
         config.validate(document)
+
+
+def _sections(model: type[BaseModel], prefix: str = "") -> list[tuple[str, object]]:
+    out = []
+    for name, field in model.model_fields.items():
+        out.append((f"{prefix}{name}", field))
+        annotation = field.annotation
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            out += _sections(annotation, f"{prefix}{name}.")
+    return out
+
+
+def test_no_field_has_a_default():
+    """params.yaml is the one home of values: the schema types and checks them, it supplies none."""
+    defaulted = [name for name, field in _sections(config.Params) if not field.is_required()]
+    assert not defaulted, f"fields with a default in the schema: {defaulted}"
+
+
+def test_loaded_params_are_the_file_values_unchanged():
+    """What a stage reads is exactly params.yaml (which DVC tracks), so the schema module changes no result."""
+    for profile in (None, *sorted((ROOT / "profiles").glob("*.yaml"))):
+        data = BASE if profile is None else config.merge(BASE, yaml.safe_load(profile.read_text()))
+        assert config.load(ROOT / "params.yaml", profile).model_dump(mode="json") == data

@@ -34,3 +34,11 @@ def test_result_neutral_modules_exist_and_are_in_no_stage_deps():
         assert (ROOT / module).is_file(), module
     for stage, (_, deps) in STAGES.items():
         assert not set(RESULT_NEUTRAL) & covered(deps), f"stage {stage} lists a result-neutral module"
+
+
+def test_each_result_neutral_module_names_the_test_that_shows_it():
+    for module, proof in RESULT_NEUTRAL.items():
+        path, _, rest = proof.partition("::")
+        name = rest.split()[0]
+        tree = ast.parse((ROOT / path).read_text())
+        assert name in {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}, f"{module}: no test {proof}"

@@ -153,16 +153,6 @@ def test_disabled_stage_tracker_is_a_null_tracker_and_writes_nothing(tmp_path: P
     assert list(tmp_path.iterdir()) == []
 
 
-def test_params_hash_stable_order_independent_and_value_sensitive() -> None:
-    reordered = {"name": "tiny", "formulas": {"depths": [1, 2], "per_structure": {"test": 3, "train": 12}}, "seed": 7}
-    assert params_hash(PARAMS) == params_hash(reordered) == params_hash(json.loads(json.dumps(PARAMS)))
-    assert len(params_hash(PARAMS)) == 16 and int(params_hash(PARAMS), 16) >= 0
-    changed = {**PARAMS, "formulas": {**PARAMS["formulas"], "per_structure": {"train": 13, "test": 3}}}
-    assert params_hash(changed) != params_hash(PARAMS)
-    assert params_hash({"a": 1}) != params_hash({"a": "1"})
-    assert params_hash({}) == "44136fa355b3678a"  # sha256("{}"): pinned so the hash never drifts silently
-
-
 def test_git_commit(tmp_path: Path) -> None:
     assert git_commit(tmp_path) == "unknown"
 
@@ -236,3 +226,25 @@ def test_sequential_processes_share_one_db_and_print_nothing(tmp_path: Path) -> 
     runs = client.search_runs([client.get_experiment_by_name("lvla").experiment_id])
     assert sorted(run.info.run_name for run in runs) == ["first", "second"]
     assert {run.info.status for run in runs} == {"FINISHED"}
+
+
+def test_stage_outputs_do_not_depend_on_tracking(tmp_path, monkeypatch) -> None:
+    """A stage writes the same bytes with MLflow recording it and with the null tracker."""
+    import sys
+
+    from tests.defaults import ROOT, params_with
+
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    import formulas
+    from _common import run_stage
+
+    small = {"formulas": {"per_structure": {"train": 2, "unseen_parameter": 1, "unseen_structure": 2}}}
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "dvc.yaml").write_text((ROOT / "dvc.yaml").read_text())
+    written = {}
+    for enabled in (True, False):
+        (tmp_path / "params.yaml").write_text(params_with({**small, "tracking": {"enabled": enabled}}))
+        monkeypatch.setattr(sys, "argv", ["formulas.py", "--bank", f"bank-{enabled}.parquet"])
+        run_stage("formulas", formulas.formulas, paths=("bank",))
+        written[enabled] = (tmp_path / f"bank-{enabled}.parquet").read_bytes()
+    assert (tmp_path / "mlflow.db").is_file() and written[True] == written[False]

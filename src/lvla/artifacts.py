@@ -16,6 +16,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -38,15 +39,24 @@ def atomic_path(path: Path | str) -> Iterator[Path]:
         tmp_path.unlink(missing_ok=True)
 
 
+def _column(values: pd.Series, kind: pa.DataType) -> pa.Array:
+    """One DataFrame column as an Arrow array of ``kind``; list cells may be numpy arrays (nested ones too)."""
+    if pa.types.is_list(kind) or pa.types.is_fixed_size_list(kind):
+        return pa.array([np.asarray(v).tolist() for v in values], type=kind)
+    return pa.array(values.to_numpy(), type=kind)
+
+
 def to_table(data: pd.DataFrame | pa.Table, schema: pa.Schema) -> pa.Table:
     """``data`` as an Arrow table with exactly ``schema`` (columns reordered, types cast safely)."""
-    table = data if isinstance(data, pa.Table) else pa.Table.from_pandas(data, preserve_index=False)
-    missing = [f.name for f in schema if f.name not in table.column_names]
-    extra = [n for n in table.column_names if n not in schema.names]
+    names = list(data.column_names) if isinstance(data, pa.Table) else [str(c) for c in data.columns]
+    missing = [f.name for f in schema if f.name not in names]
+    extra = [n for n in names if n not in schema.names]
     if missing or extra:
         raise ValueError(f"table does not match its schema: missing columns {missing}, unexpected columns {extra}")
     try:
-        return table.select(schema.names).cast(schema, safe=True).replace_schema_metadata(None)
+        if isinstance(data, pa.Table):
+            return data.select(schema.names).cast(schema, safe=True).replace_schema_metadata(None)
+        return pa.table({f.name: _column(data[f.name], f.type) for f in schema}, schema=schema)
     except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError) as err:
         raise ValueError(f"table does not match its schema: {err}") from None
 
@@ -98,11 +108,16 @@ def read_json(path: Path | str, stage: str) -> Any:
 
 
 def save_checkpoint(state: dict[str, Any], path: Path | str) -> Path:
-    """Save a checkpoint (tensors, plain config and statistics) atomically with torch.save."""
+    """Save a checkpoint (tensors, plain config and statistics) atomically with torch.save.
+
+    torch names the zip's root folder after the file it is given, and the temporary file's name is random;
+    through an open file object the root is always ``archive``, so the same state gives the same bytes
+    and a retrained stage with identical weights leaves every dependant cached.
+    """
     import torch
 
-    with atomic_path(path) as tmp:
-        torch.save(state, tmp)
+    with atomic_path(path) as tmp, tmp.open("wb") as file:
+        torch.save(state, file)
     return Path(path)
 
 

@@ -13,6 +13,11 @@ from lvla import config
 from lvla.errors import LvlaError, ParamsError
 
 
+# Where `dvc repro` puts the artifacts the commands read (dvc.yaml's vars; tests/test_cli.py checks them).
+ARTIFACT_DEFAULTS = {"envs": "artifacts/scenes/envs.parquet", "tasks": "artifacts/scenes/tasks.parquet",
+                     "trajectories": "artifacts/crate/trajectories.parquet"}  # fmt: skip
+
+
 def _params_check(args: argparse.Namespace) -> int:
     base = Path(args.base)
     target = Path(args.file) if args.file else base
@@ -39,10 +44,10 @@ def _params_apply(args: argparse.Namespace) -> int:
 
 def _bench_stl(args: argparse.Namespace) -> int:
     from lvla.bench.stl import TARGET_RATIO, report, run_stl_bench
-    from lvla.stl.bank import build_bank_for
+    from lvla.stl.bank import BankConfig, build_bank
 
     params = config.load(args.params)
-    bank = build_bank_for(params.formulas, params.stl.signals, params.seed)  # the bank the formulas stage writes
+    bank = build_bank(BankConfig.from_params(params.formulas, params.stl.signals), params.seed)  # the stage's bank
     workspace = [params.formulas.thresholds[s] for s in params.stl.signals]
     result = run_stl_bench(
         list(bank.text), params.stl.signals, workspace, args.formulas, args.trajectories, args.steps, args.scale
@@ -65,10 +70,10 @@ def _scene_instances(params: config.Params) -> list:
 
 def _bench_crate(args: argparse.Namespace) -> int:
     from lvla.bench.crate import TARGET_REUSE, TARGET_SCALE_S, bench_reuse, bench_scale, report_reuse, report_scale
-    from lvla.crate.generate import crate_spec
+    from lvla.crate.plan import CrateConfig
 
     params = config.load(args.params, args.profile)
-    spec = crate_spec(params.crate, params.rate_hz)
+    spec = CrateConfig.from_params(params.crate, params.rate_hz)
     instances = _scene_instances(params)
     reuse = bench_reuse(instances[: args.reuse_instances], spec, args.draws, params.seed)
     print(report_reuse(reuse, args.draws))
@@ -84,9 +89,11 @@ def _bench_crate(args: argparse.Namespace) -> int:
 
 def _bench_render(args: argparse.Namespace) -> int:
     from lvla.bench.render import TARGET_SCALING, camera_fps, closed_loop_steps, stage_throughput
-    from lvla.crate.generate import crate_spec, generate
+    from lvla.crate.generate import generate
+    from lvla.crate.plan import CrateConfig
     from lvla.sim.frames import Shard
     from lvla.sim.model import complete_mjcf
+    from lvla.sim.simulator import SimConfig
 
     params = config.load(args.params)
     res, instances = params.render.resolution, _scene_instances(params)[: args.instances]
@@ -95,8 +102,8 @@ def _bench_render(args: argparse.Namespace) -> int:
     fps = camera_fps(xml[0], res)
     print(f"render bench at {res} px, one process: " + ", ".join(f"{c} {v:,.0f} fps" for c, v in fps.items()))
     o = params.orchestration
-    trajectories, _ = generate(instances, crate_spec(params.crate, params.rate_hz), params.seed, runner=o.runner,
-                               workers=o.workers)  # fmt: skip
+    spec = CrateConfig.from_params(params.crate, params.rate_hz)
+    trajectories, _ = generate(instances, spec, params.seed, runner=o.runner, workers=o.workers)
     size = params.render.shard_size
     shards = [
         Shard(i, Path(f"frames-{i:04d}.parquet"), tuple(range(k, k + len(part))), tuple(t.env_id for t in part),
@@ -112,7 +119,7 @@ def _bench_render(args: argparse.Namespace) -> int:
           f"2 workers {two:,.0f} frames/s, {two / one:.2f}x (target >= {TARGET_SCALING}x: {verdict})")  # fmt: skip
     starts = np.stack([trajectories[i % len(trajectories)].position[0] for i in range(100)])
     envs = {trajectories[i % len(trajectories)].env_id for i in range(100)}
-    steps = closed_loop_steps(xml[min(envs)], starts, res)
+    steps = closed_loop_steps(xml[min(envs)], starts, SimConfig.from_params(params.sim, params.rate_hz), res)
     print(f"closed-loop simulator: {steps:,.0f} steps/s for a batch of 100 rollouts, both cameras rendered per query")
     return 0 if two / one >= TARGET_SCALING else 1
 
@@ -143,11 +150,11 @@ def _bench_noop(args: argparse.Namespace) -> int:
 
 
 def _scene_warehouses(params: config.Params) -> list:
-    from lvla.scenes.model import SceneSpec
+    from lvla.scenes.model import SceneConfig
     from lvla.scenes.warehouse import generate_warehouse
     from lvla.seeds import rng_for
 
-    spec = SceneSpec(**params.scenes.model_dump(exclude={"n_envs"}))
+    spec = SceneConfig.from_params(params.scenes)
     return [generate_warehouse(e, spec, rng_for(params.seed, "scenes", e)) for e in range(params.scenes.n_envs)]
 
 
@@ -156,19 +163,15 @@ def _figure_tasks(args: argparse.Namespace) -> int:
     from lvla.artifacts import read_table
     from lvla.crate.tables import TRAJECTORIES_SCHEMA
     from lvla.report.tasks_figure import warehouse_tasks_figure
-    from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, tasks_from_table, warehouses_from_table
+    from lvla.scenes.tables import read_scenes
 
-    art = Path(args.artifacts)
-    warehouses = {
-        w.env_id: w for w in warehouses_from_table(read_table(art / "scenes/envs.parquet", ENVS_SCHEMA, "scenes"))
-    }
-    if args.env not in warehouses:
-        raise ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(warehouses)}")
-    tasks = tasks_from_table(read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes"))
-    table = read_table(art / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA, "crate")
-    out = warehouse_tasks_figure(warehouses[args.env], tasks, table, Path(args.out or f"tasks_env{args.env}.png"))
+    scenes = read_scenes(Path(args.envs), Path(args.tasks))
+    if args.env not in scenes.warehouses:
+        raise ParamsError(f"--env {args.env}: no such warehouse; the scenes stage made {sorted(scenes.warehouses)}")
+    table = read_table(Path(args.trajectories), TRAJECTORIES_SCHEMA, "crate")
+    w = scenes.warehouses[args.env]
+    out = warehouse_tasks_figure(w, scenes.tasks.values(), table, Path(args.out or f"tasks_env{args.env}.png"))
     shown = sum(e == args.env for e in table.column("env_id").to_pylist())
-    w = warehouses[args.env]
     centre = (np.asarray(w.workspace_lo) + np.asarray(w.workspace_hi)) / 2
     print(f"wrote {out} ({shown} demonstrations, room centre {centre.round(1).tolist()})")
     return 0
@@ -232,7 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     figure = sub.add_parser("figure", help="figures from the artifacts").add_subparsers(dest="name", required=True)
     tasks = figure.add_parser("tasks", help="the six tasks of one warehouse with demonstrations (Figure 2)")
     tasks.add_argument("--env", type=int, default=0)
-    tasks.add_argument("--artifacts", default="artifacts")
+    for name, default in ARTIFACT_DEFAULTS.items():
+        tasks.add_argument(f"--{name}", default=default, help=f"the {name} artifact (default: dvc.yaml's)")
     tasks.add_argument(
         "--out", help="PNG path (default tasks_env<N>.png; the report stage writes reports/figures/tasks.png)"
     )

@@ -23,38 +23,38 @@ from lvla.stl.templates import N_SELF_MIRROR_STRUCTURES
 _RELATIVE_KEY = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*): ")
 
 
-class Section(BaseModel):
+class ParamsSection(BaseModel):
     """Base of every section: unknown keys are errors, values are immutable once loaded."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class OrchestrationConfig(Section):
+class OrchestrationParams(ParamsSection):
     """How fan-out inside a stage runs. Changes no result, so it is in no stage's DVC params."""
 
-    runner: Literal["threads", "processes", "dask"] = "processes"  # Prefect task runner
-    workers: int = Field(2, ge=1, le=256)  # parallel tasks (threads, processes) inside one stage
-    dask_address: str | None = None  # scheduler address for runner=dask; None starts a local cluster
+    runner: Literal["threads", "processes", "dask"]  # Prefect task runner
+    workers: int = Field(ge=1, le=256)  # parallel tasks (threads, processes) inside one stage
+    dask_address: str | None  # scheduler address for runner=dask; None starts a local cluster
 
     @model_validator(mode="after")
-    def _dask_address_only_for_dask(self) -> OrchestrationConfig:
+    def _dask_address_only_for_dask(self) -> OrchestrationParams:
         if self.dask_address is not None and self.runner != "dask":
             raise ValueError("dask_address: set, but runner is not 'dask'; set runner: dask or remove dask_address")
         return self
 
 
-class TrackingConfig(Section):
+class TrackingParams(ParamsSection):
     """Where MLflow records runs. Changes no result."""
 
-    uri: str = "sqlite:///mlflow.db"  # relative sqlite paths are resolved against the project root
-    experiment: str = Field("lvla", min_length=1)
-    enabled: bool = True  # false: stages use the null tracker
+    uri: str  # relative sqlite paths are resolved against the project root
+    experiment: str = Field(min_length=1)
+    enabled: bool  # false: stages use the null tracker
 
 
-class StlConfig(Section):
+class StlParams(ParamsSection):
     """The signal vocabulary G = {g_1..g_M} of STL predicates, in trajectory column order."""
 
-    signals: tuple[str, ...] = ("x", "y", "z")
+    signals: tuple[str, ...]
 
     @field_validator("signals")
     @classmethod
@@ -70,29 +70,25 @@ class StlConfig(Section):
         return signals
 
 
-class PerStructureCounts(Section):
+class PerStructureParams(ParamsSection):
     """Formulas sampled per structural template for each split of the bank."""
 
-    train: int = Field(40, ge=1)  # bank Φ used for supervision (training structures)
-    unseen_parameter: int = Field(2, ge=1)  # fresh parameters on training structures
-    unseen_structure: int = Field(20, ge=1)  # formulas of the held-out structures
+    train: int = Field(ge=1)  # bank Φ used for supervision (training structures)
+    unseen_parameter: int = Field(ge=1)  # fresh parameters on training structures
+    unseen_structure: int = Field(ge=1)  # formulas of the held-out structures
 
 
-class FormulasConfig(Section):
+class FormulasParams(ParamsSection):
     """The candidate formula bank Φ and the evaluation formula sets (stage ``formulas``)."""
 
     # Structures of the Unseen Structure split, drawn from the self-mirror ones (see lvla.stl.templates).
-    held_out_structures: int = Field(3, ge=1, le=N_SELF_MIRROR_STRUCTURES)
-    per_structure: PerStructureCounts = PerStructureCounts()
-    max_horizon: int = Field(200, ge=1)  # largest formula length H^φ in steps (10 Hz)
-    min_window: int = Field(5, ge=1)  # shortest temporal interval b - a + 1, in steps
-    threshold_decimals: int = Field(2, ge=0, le=6)  # thresholds are rounded so the text is exact
-    thresholds: dict[str, tuple[float, float]] = {  # per-signal range [lo, hi] of predicate thresholds c (m)
-        "x": (0.5, 9.5),
-        "y": (0.5, 7.5),
-        "z": (0.2, 3.0),
-    }
-    max_attempts: int = Field(50, ge=1)  # redraws per formula before the sampler gives up on distinctness
+    held_out_structures: int = Field(ge=1, le=N_SELF_MIRROR_STRUCTURES)
+    per_structure: PerStructureParams
+    max_horizon: int = Field(ge=1)  # largest formula length H^φ in steps (10 Hz)
+    min_window: int = Field(ge=1)  # shortest temporal interval b - a + 1, in steps
+    threshold_decimals: int = Field(ge=0, le=6)  # thresholds are rounded so the text is exact
+    thresholds: dict[str, tuple[float, float]]  # per-signal range [lo, hi] of predicate thresholds c (m)
+    max_attempts: int = Field(ge=1)  # redraws per formula before the sampler gives up on distinctness
 
     @field_validator("thresholds")
     @classmethod
@@ -103,7 +99,7 @@ class FormulasConfig(Section):
         return ranges
 
     @model_validator(mode="after")
-    def _window_fits_horizon(self) -> FormulasConfig:
+    def _window_fits_horizon(self) -> FormulasParams:
         # The deepest template nests three temporal operators, each needing min_window steps.
         if 3 * self.min_window > self.max_horizon + 3:
             raise ValueError(
@@ -123,26 +119,26 @@ def _ordered(name: str, pair: tuple, strict: bool = True) -> None:
         raise ValueError(f"{name}: must have lo {'<' if strict else '<='} hi, got [{lo}, {hi}]")
 
 
-class ScenesConfig(Section):
+class ScenesParams(ParamsSection):
     """Randomized warehouses and their six NL tasks (stage ``scenes``)."""
 
-    n_envs: int = Field(10, ge=1, le=1000)
-    workspace: Vec3 = (10.0, 8.0, 3.2)  # room size W x D x H (m); the workspace is [0, W] x [0, D] x [0, H]
-    n_shelves: tuple[int, int] = (2, 4)  # inclusive range of assets of each kind per warehouse
-    n_crates: tuple[int, int] = (3, 6)
-    n_pallets: tuple[int, int] = (1, 3)
-    n_tables: tuple[int, int] = (1, 2)
-    n_targets: tuple[int, int] = (6, 10)  # targets per warehouse, the start pad included
-    start_half: Vec3 = (0.2, 0.2, 0.1)  # half-widths of the start region S (m)
-    target_half: Vec3 = (0.3, 0.3, 0.25)  # half-widths of a target box, sized for a Mavic 2 Pro (m)
-    clearance: float = Field(0.32, gt=0)  # S and targets keep this from obstacles and walls (>= crate.margin)
-    grid_step: float = Field(0.25, gt=0)  # resolution of the solvability check (m)
-    max_resamples: int = Field(100, ge=1)  # unsolvable draws are redrawn at most this often
-    min_gap: float = Field(0.9, ge=0)  # aisle between obstacles, and from the walls (m)
-    min_target_separation: float = Field(1.0, ge=0)  # between target centres (m)
+    n_envs: int = Field(ge=1, le=1000)
+    workspace: Vec3  # room size W x D x H (m); the workspace is [0, W] x [0, D] x [0, H]
+    n_shelves: tuple[int, int]  # inclusive range of assets of each kind per warehouse
+    n_crates: tuple[int, int]
+    n_pallets: tuple[int, int]
+    n_tables: tuple[int, int]
+    n_targets: tuple[int, int]  # targets per warehouse, the start pad included
+    start_half: Vec3  # half-widths of the start region S (m)
+    target_half: Vec3  # half-widths of a target box, sized for a Mavic 2 Pro (m)
+    clearance: float = Field(gt=0)  # S and targets keep this from obstacles and walls (>= crate.margin)
+    grid_step: float = Field(gt=0)  # resolution of the solvability check (m)
+    max_resamples: int = Field(ge=1)  # unsolvable draws are redrawn at most this often
+    min_gap: float = Field(ge=0)  # aisle between obstacles, and from the walls (m)
+    min_target_separation: float = Field(ge=0)  # between target centres (m)
 
     @model_validator(mode="after")
-    def _consistent(self) -> ScenesConfig:
+    def _consistent(self) -> ScenesParams:
         for name in ("n_shelves", "n_crates", "n_pallets", "n_tables", "n_targets"):
             _ordered(name, getattr(self, name), strict=False)
             if getattr(self, name)[0] < 0:
@@ -154,42 +150,42 @@ class ScenesConfig(Section):
         return self
 
 
-class CrateSolverConfig(Section):
+class CrateSolverParams(ParamsSection):
     """OSQP tolerances of the Bézier QPs (see lvla.crate.qp for why the margins make solutions exact)."""
 
-    eps: float = Field(3e-3, gt=0, lt=1)  # tolerance of the fast first solve
-    eps_retry: float = Field(1e-5, gt=0, lt=1)  # tolerance of the retry when the fast solve misses the margin
-    max_iter: int = Field(4000, ge=10)
-    box_margin: float = Field(5e-3, ge=0)  # m: boxes shrunk by this inside the solver
-    limit_margin: float = Field(1e-3, ge=0, lt=0.5)  # v_max and a_max scaled by 1 - this inside the solver
+    eps: float = Field(gt=0, lt=1)  # tolerance of the fast first solve
+    eps_retry: float = Field(gt=0, lt=1)  # tolerance of the retry when the fast solve misses the margin
+    max_iter: int = Field(ge=10)
+    box_margin: float = Field(ge=0)  # m: boxes shrunk by this inside the solver
+    limit_margin: float = Field(ge=0, lt=0.5)  # v_max and a_max scaled by 1 - this inside the solver
 
 
-class CrateConfig(Section):
+class CrateParams(ParamsSection):
     """CRATE certified demonstrations (stage ``crate``; Appendix CRATE)."""
 
-    margin: float = Field(0.32, gt=0)  # m: roadmap clearance from obstacles and walls
-    clearance: float = Field(0.27, gt=0)  # δ: corridor clearance
-    grid_step: float = Field(0.4, gt=0)  # roadmap grid spacing (m)
-    connect_radius: float = Field(0.7, gt=0)  # r_c (m)
-    n_routes: int = Field(3, ge=1)  # n_r
-    route_penalty: float = Field(20.0, gt=1)  # β
-    growth_step: float = Field(0.25, gt=0)  # corridor growth per face per round (m)
-    max_box_extent: float = Field(4.0, gt=0)  # largest corridor box edge (m)
-    timings_per_route: int = Field(4, ge=1)  # distinct T per route (one factorization each)
-    draws_per_timing: int = Field(3, ge=1)  # attractor/start draws sharing a timing
-    sigma: float = Field(0.1, ge=0)  # σ: attractor spread, in box half-widths
-    attractor_weight: float = Field(8.0, ge=0)  # λ
-    duration_range: Range = (7.0, 15.0)  # [T_lo, T_hi] (s)
-    t_max: float = Field(30.0, gt=0)  # T_max (s)
-    degree: int = Field(5, ge=4, le=9)  # d
-    v_max: float = Field(5.0, gt=0)  # m/s per axis
-    a_max: float = Field(10.0, gt=0)  # m/s² per axis
-    dirichlet_kappa: float | None = Field(None, gt=0)  # κ of w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
-    max_trajectories_per_task: int = Field(20, ge=1)
-    solver: CrateSolverConfig = CrateSolverConfig()
+    margin: float = Field(gt=0)  # m: roadmap clearance from obstacles and walls
+    clearance: float = Field(gt=0)  # δ: corridor clearance
+    grid_step: float = Field(gt=0)  # roadmap grid spacing (m)
+    connect_radius: float = Field(gt=0)  # r_c (m)
+    n_routes: int = Field(ge=1)  # n_r
+    route_penalty: float = Field(gt=1)  # β
+    growth_step: float = Field(gt=0)  # corridor growth per face per round (m)
+    max_box_extent: float = Field(gt=0)  # largest corridor box edge (m)
+    timings_per_route: int = Field(ge=1)  # distinct T per route (one factorization each)
+    draws_per_timing: int = Field(ge=1)  # attractor/start draws sharing a timing
+    sigma: float = Field(ge=0)  # σ: attractor spread, in box half-widths
+    attractor_weight: float = Field(ge=0)  # λ
+    duration_range: Range  # [T_lo, T_hi] (s)
+    t_max: float = Field(gt=0)  # T_max (s)
+    degree: int = Field(ge=4, le=9)  # d
+    v_max: float = Field(gt=0)  # m/s per axis
+    a_max: float = Field(gt=0)  # m/s² per axis
+    dirichlet_kappa: float | None = Field(gt=0)  # κ of w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
+    max_trajectories_per_task: int = Field(ge=1)
+    solver: CrateSolverParams
 
     @model_validator(mode="after")
-    def _consistent(self) -> CrateConfig:
+    def _consistent(self) -> CrateParams:
         _ordered("duration_range", self.duration_range)
         if self.duration_range[0] <= 0 or self.duration_range[1] > self.t_max:
             raise ValueError(f"duration_range: must lie in (0, t_max = {self.t_max}], got {list(self.duration_range)}")
@@ -200,66 +196,66 @@ class CrateConfig(Section):
         return self
 
 
-class SimConfig(Section):
+class SimParams(ParamsSection):
     """The closed-loop simulator (lvla.sim.simulator): tracking, disturbance, heading rule."""
 
-    mode: Literal["kinematic", "dynamic"] = "kinematic"  # position updates, or a PD-driven free body
-    sigma_w: float = Field(0.01, ge=0)  # m: std of the disturbance w_t added per step and axis
-    v_max: float = Field(5.0, gt=0)  # m/s per axis
-    kp: float = Field(64.0, gt=0)  # 1/s² (dynamic mode)
-    kd: float = Field(16.0, ge=0)  # 1/s (dynamic mode)
-    thrust_to_weight: float = Field(2.0, gt=1)  # thrust limit (dynamic mode)
-    physics_dt: float = Field(0.005, gt=0, le=0.05)  # s (dynamic mode)
-    heading_smoothing: float = Field(0.5, gt=0, le=1)  # fraction of the turn towards the travel direction per step
-    max_substep: float = Field(0.05, gt=0)  # m: collision checks along a kinematic step
+    mode: Literal["kinematic", "dynamic"]  # position updates, or a PD-driven free body
+    sigma_w: float = Field(ge=0)  # m: std of the disturbance w_t added per step and axis
+    v_max: float = Field(gt=0)  # m/s per axis
+    kp: float = Field(gt=0)  # 1/s² (dynamic mode)
+    kd: float = Field(ge=0)  # 1/s (dynamic mode)
+    thrust_to_weight: float = Field(gt=1)  # thrust limit (dynamic mode)
+    physics_dt: float = Field(gt=0, le=0.05)  # s (dynamic mode)
+    heading_smoothing: float = Field(gt=0, le=1)  # fraction of the turn towards the travel direction per step
+    max_substep: float = Field(gt=0)  # m: collision checks along a kinematic step
 
 
-class RenderConfig(Section):
+class RenderParams(ParamsSection):
     """Egocentric and room-view frames of every demonstration (stage ``render``)."""
 
-    resolution: int = Field(64, ge=8, le=512)  # square frames (px)
-    stride: int = Field(10, ge=1)  # frames every this many 10 Hz steps
-    shard_size: int = Field(50, ge=1)  # trajectories per output file (one fan-out task each)
+    resolution: int = Field(ge=8, le=512)  # square frames (px)
+    stride: int = Field(ge=1)  # frames every this many 10 Hz steps
+    shard_size: int = Field(ge=1)  # trajectories per output file (one fan-out task each)
 
 
-class CuratePretrainConfig(Section):
+class CuratePretrainParams(ParamsSection):
     """S_pre for the encoder's robust-semantics pre-training."""
 
-    pairs: int = Field(20000, ge=2)  # (trajectory, training formula) pairs, half satisfied, half violated
-    validation_fraction: float = Field(0.1, ge=0, lt=1)  # held out for validation
-    unseen_parameter_pairs: int = Field(2000, ge=0)  # evaluation-only pairs on Unseen Parameter formulas
+    pairs: int = Field(ge=2)  # (trajectory, training formula) pairs, half satisfied, half violated
+    validation_fraction: float = Field(ge=0, lt=1)  # held out for validation
+    unseen_parameter_pairs: int = Field(ge=0)  # evaluation-only pairs on Unseen Parameter formulas
 
 
-class CurateEntriesConfig(Section):
+class CurateEntriesParams(ParamsSection):
     """Evaluation entries per split (paper: 60 / 99 / 56 with 10 initial states)."""
 
-    seen: int = Field(12, ge=1)
-    unseen_parameter: int = Field(20, ge=1)
-    unseen_structure: int = Field(12, ge=1)
-    initial_states: int = Field(5, ge=1)  # closed-loop rollouts per entry
-    max_sat_fraction: float = Field(0.9, gt=0, le=1)  # entries whose formula most demos satisfy are trivial
+    seen: int = Field(ge=1)
+    unseen_parameter: int = Field(ge=1)
+    unseen_structure: int = Field(ge=1)
+    initial_states: int = Field(ge=1)  # closed-loop rollouts per entry
+    max_sat_fraction: float = Field(gt=0, le=1)  # entries whose formula most demos satisfy are trivial
 
 
-class CurateConfig(Section):
+class CurateParams(ParamsSection):
     """Formula-groups, D⁺, P, S_pre and evaluation entries (stage ``curate``; rules in lvla.curate.rules)."""
 
-    start_cells: tuple[int, int, int] = (2, 2, 1)  # neighbourhood rule: S cut into this grid of cells
-    min_group_size: int = Field(2, ge=2)  # rollouts per comparable group
-    eps_sat: float = Field(0.05, ge=0)  # ε⁺ (m): clearly satisfying is ρ >= ε⁺
-    eps_viol: float = Field(0.05, ge=0)  # ε⁻ (m): clearly violating is ρ <= -ε⁻
-    min_satisfying: int = Field(1, ge=1)
-    min_violating: int = Field(1, ge=1)
-    sat_fraction: tuple[float, float] = (0.1, 0.9)  # satisfied fraction of a kept group
-    max_ambiguous_fraction: float = Field(0.5, ge=0, le=1)  # of rollouts with -ε⁻ < ρ < ε⁺
-    max_formulas_per_group: int = Field(6, ge=1)
-    max_start_distance: float = Field(0.3, gt=0)  # G: m between the initial states of a pair
-    max_pairs_per_positive: int = Field(2, ge=1)  # G
-    window_stride: int = Field(10, ge=1)  # action-window starts W_i every this many steps
-    pretrain: CuratePretrainConfig = CuratePretrainConfig()
-    entries: CurateEntriesConfig = CurateEntriesConfig()
+    start_cells: tuple[int, int, int]  # neighbourhood rule: S cut into this grid of cells
+    min_group_size: int = Field(ge=2)  # rollouts per comparable group
+    eps_sat: float = Field(ge=0)  # ε⁺ (m): clearly satisfying is ρ >= ε⁺
+    eps_viol: float = Field(ge=0)  # ε⁻ (m): clearly violating is ρ <= -ε⁻
+    min_satisfying: int = Field(ge=1)
+    min_violating: int = Field(ge=1)
+    sat_fraction: tuple[float, float]  # satisfied fraction of a kept group
+    max_ambiguous_fraction: float = Field(ge=0, le=1)  # of rollouts with -ε⁻ < ρ < ε⁺
+    max_formulas_per_group: int = Field(ge=1)
+    max_start_distance: float = Field(gt=0)  # G: m between the initial states of a pair
+    max_pairs_per_positive: int = Field(ge=1)  # G
+    window_stride: int = Field(ge=1)  # action-window starts W_i every this many steps
+    pretrain: CuratePretrainParams
+    entries: CurateEntriesParams
 
     @model_validator(mode="after")
-    def _consistent(self) -> CurateConfig:
+    def _consistent(self) -> CurateParams:
         _ordered("sat_fraction", self.sat_fraction, strict=False)
         if not 0 <= self.sat_fraction[0] <= self.sat_fraction[1] <= 1:
             raise ValueError(f"sat_fraction: must lie in [0, 1], got {list(self.sat_fraction)}")
@@ -268,75 +264,77 @@ class CurateConfig(Section):
         return self
 
 
-class EncoderSection(Section):
-    """The STL syntax-graph encoder and its robust-semantics pre-training (stage ``pretrain_encoder``)."""
+class EncoderArchitectureParams(ParamsSection):
+    """The STL syntax-graph encoder E_STL (lvla.models.stl_encoder): read by pre-training and by every policy."""
 
-    width: int = Field(64, ge=4)  # GCN width
-    layers: int = Field(3, ge=1)  # GCNConv rounds, child → parent
-    out_dim: int = Field(64, ge=4)  # E_STL(φ) dimension
-    time_scale: float = Field(100.0, gt=0)  # temporal bounds are divided by this (steps)
-    threshold_scale: float = Field(5.0, gt=0)  # thresholds are divided by this (m)
-    traj_width: int = Field(64, ge=4)  # E_traj width (discarded after pre-training)
-    head_width: int = Field(128, ge=4)  # g_ψ width (discarded after pre-training)
-    epochs: int = Field(8, ge=1)
-    batch_size: int = Field(256, ge=1)
-    lr: float = Field(1e-3, gt=0)
-    weight_decay: float = Field(1e-4, ge=0)
-    huber_delta: float = Field(1.0, gt=0)  # δ of H_δ
-    rho_scale: float = Field(1.0, gt=0)  # c in tanh(ρ / c) (m)
+    width: int = Field(ge=4)  # GCN width
+    layers: int = Field(ge=1)  # GCNConv rounds, child → parent
+    out_dim: int = Field(ge=4)  # E_STL(φ) dimension
+    time_scale: float = Field(gt=0)  # temporal bounds are divided by this (steps)
+    threshold_scale: float = Field(gt=0)  # thresholds are divided by this (m)
 
 
-class PolicySection(Section):
+class EncoderPretrainParams(ParamsSection):
+    """Robust-semantics pre-training of E_STL (stage ``pretrain_encoder`` only)."""
+
+    traj_width: int = Field(ge=4)  # E_traj width (discarded after pre-training)
+    head_width: int = Field(ge=4)  # g_ψ width (discarded after pre-training)
+    epochs: int = Field(ge=1)
+    batch_size: int = Field(ge=1)
+    lr: float = Field(gt=0)
+    weight_decay: float = Field(ge=0)
+    huber_delta: float = Field(gt=0)  # δ of H_δ
+    rho_scale: float = Field(gt=0)  # c in tanh(ρ / c) (m)
+
+
+class EncoderParams(ParamsSection):
+    """The STL encoder: its architecture (a dependency of every training stage) and its pre-training."""
+
+    architecture: EncoderArchitectureParams
+    pretrain: EncoderPretrainParams
+
+
+class PolicyParams(ParamsSection):
     """The π0.5-shaped policy (lvla.models.policy); frames come at render.resolution."""
 
-    width: int = Field(128, ge=8)  # prefix transformer width
-    expert_width: int = Field(128, ge=8)  # action expert width
-    layers: int = Field(3, ge=1)
-    heads: int = Field(4, ge=1)
-    head_dim: int = Field(32, ge=4)
-    mlp_ratio: int = Field(4, ge=1)
-    chunk: int = Field(40, ge=1)  # K actions per query
-    inference_steps: int = Field(10, ge=1)  # Euler steps
-    use_state: bool = True  # a drone-state token in the prefix
-    spec_input: Literal["graph", "text", "none"] = "graph"  # overridden per method by the train stages
-    spec_location: Literal["prefix", "action_expert"] = "prefix"
-    n_spec: int = Field(4, ge=1)  # N_spec specification tokens
-    max_instruction_tokens: int = Field(32, ge=4)
-    max_formula_tokens: int = Field(160, ge=8)  # the formula as text (prompt variant)
-    lora_prefix_rank: int = Field(0, ge=0)  # 0 = full fine-tuning (the paper: 16)
-    lora_prefix_alpha: float = Field(16.0, gt=0)
-    lora_expert_rank: int = Field(0, ge=0)  # (the paper: 32)
-    lora_expert_alpha: float = Field(32.0, gt=0)
+    width: int = Field(ge=8)  # prefix transformer width
+    expert_width: int = Field(ge=8)  # action expert width
+    layers: int = Field(ge=1)
+    heads: int = Field(ge=1)
+    head_dim: int = Field(ge=4)
+    mlp_ratio: int = Field(ge=1)
+    chunk: int = Field(ge=1)  # K actions per query
+    inference_steps: int = Field(ge=1)  # Euler steps
+    use_state: bool  # a drone-state token in the prefix
+    spec_input: Literal["graph", "text", "none"]  # overridden per method by the train stages
+    spec_location: Literal["prefix", "action_expert"]
+    n_spec: int = Field(ge=1)  # N_spec specification tokens
+    max_instruction_tokens: int = Field(ge=4)
+    max_formula_tokens: int = Field(ge=8)  # the formula as text (prompt variant)
+    lora_prefix_rank: int = Field(ge=0)  # 0 = full fine-tuning (the paper: 16)
+    lora_prefix_alpha: float = Field(gt=0)
+    lora_expert_rank: int = Field(ge=0)  # (the paper: 32)
+    lora_expert_alpha: float = Field(gt=0)
 
 
-ENCODER_ARTIFACT = "artifacts/models/stl_encoder.pt"
-DEMONSTRATIONS_ARTIFACT = "artifacts/crate/trajectories.parquet"
-
-
-class MethodSection(Section):
-    """One compared method (lvla.train.methods). The two *_artifact paths are its DVC dependencies and
-    must agree with ``init`` and ``encoder`` (checked): they let one foreach stage express the graph."""
+class MethodParams(ParamsSection):
+    """One compared method (lvla.train.methods). ``init_artifact`` and ``encoder_artifact`` are the files it
+    starts from, its DVC dependencies through the train foreach; the stage checks them against ``init`` and
+    ``encoder`` (a method with no such input names the demonstrations, which every method reads)."""
 
     objective: Literal["flow_matching", "smooth", "ipo"]
     data: Literal["demonstrations", "d_plus", "pairs"]
-    init: str | None = None  # the method it starts from (None: from scratch)
-    spec_input: Literal["graph", "text", "none"] = "graph"
-    spec_location: Literal["prefix", "action_expert"] = "prefix"
-    encoder: Literal["pretrained", "random"] = "pretrained"
+    init: str | None  # the method it starts from (None: from scratch)
+    spec_input: Literal["graph", "text", "none"]
+    spec_location: Literal["prefix", "action_expert"]
+    encoder: Literal["pretrained", "random"]
     steps: int = Field(ge=1)
-    smooth_weight: float = Field(0.0, ge=0)  # λ_ρ (objective smooth)
-    init_artifact: str = DEMONSTRATIONS_ARTIFACT
-    encoder_artifact: str = DEMONSTRATIONS_ARTIFACT
+    smooth_weight: float = Field(ge=0)  # λ_ρ (objective smooth)
+    init_artifact: str
+    encoder_artifact: str
 
     @model_validator(mode="after")
-    def _consistent(self) -> MethodSection:
-        expected = f"artifacts/models/{self.init}.pt" if self.init else DEMONSTRATIONS_ARTIFACT
-        if self.init_artifact != expected:
-            raise ValueError(f"init_artifact: must be {expected!r} for init {self.init!r}, got {self.init_artifact!r}")
-        uses = self.spec_input == "graph" and self.encoder == "pretrained" and self.init is not None
-        wanted = ENCODER_ARTIFACT if uses and self.objective != "ipo" else DEMONSTRATIONS_ARTIFACT
-        if self.encoder_artifact != wanted:
-            raise ValueError(f"encoder_artifact: must be {wanted!r} for this method, got {self.encoder_artifact!r}")
+    def _consistent(self) -> MethodParams:
         if (self.objective == "ipo") != (self.data == "pairs"):
             raise ValueError("data: the ipo objective trains on pairs, and only it does")
         if self.objective == "smooth" and self.smooth_weight <= 0:
@@ -345,33 +343,65 @@ class MethodSection(Section):
             raise ValueError("init: only the STL-blind base (data demonstrations, spec_input none) starts from scratch")
         return self
 
+    @property
+    def loads_pretrained_encoder(self) -> bool:
+        """Whether the method starts its STL pathway from the pre-trained E_STL (Stage 2 inherits it instead)."""
+        uses = self.spec_input == "graph" and self.encoder == "pretrained" and self.init is not None
+        return uses and self.objective != "ipo"
 
-class TrainCommon(Section):
+
+class TrainCommonParams(ParamsSection):
     """Optimisation settings shared by every method (stages ``train@<method>``)."""
 
-    batch_size: int = Field(32, ge=1)
-    lr: float = Field(3e-4, gt=0)
-    warmup: int = Field(50, ge=1)
-    weight_decay: float = Field(1e-4, ge=0)
-    grad_clip: float = Field(1.0, gt=0)
-    save_every: int = Field(200, ge=1)  # resumable state every this many steps
-    log_every: int = Field(10, ge=1)
-    smooth_beta: float = Field(10.0, gt=0)  # inverse temperature of ρ̃
-    ipo_beta: float = Field(20.0, gt=0)  # β
-    ipo_margin: float = Field(1.0, ge=0)  # c
-    ipo_delta: float = Field(1.0, gt=0)  # δ'
-    anchor_weight: float = Field(1.0, ge=0)  # λ
-    windows: int = Field(4, ge=1)  # |W_i|
-    pairs_per_step: int = Field(8, ge=1)
-    validation_pairs: float = Field(0.1, ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
+    batch_size: int = Field(ge=1)
+    lr: float = Field(gt=0)
+    warmup: int = Field(ge=1)
+    weight_decay: float = Field(ge=0)
+    grad_clip: float = Field(gt=0)
+    save_every: int = Field(ge=1)  # resumable state every this many steps
+    log_every: int = Field(ge=1)
 
 
-class TrainSection(Section):
-    common: TrainCommon = TrainCommon()
-    methods: dict[str, MethodSection] = {}
+class FlowMatchingParams(ParamsSection):
+    """Conditional flow matching has no settings beyond ``train.common`` (its section exists so every
+    method's stage depends on exactly ``train.objectives.<its objective>``)."""
+
+
+class SmoothParams(ParamsSection):
+    """The smooth robust semantics objective L_FM + λ_ρ(−ρ̃); λ_ρ is per method (``smooth_weight``)."""
+
+    beta: float = Field(gt=0)  # inverse temperature of ρ̃
+
+
+class IpoParams(ParamsSection):
+    """Trajectory-level IPO with the preferred-rollout anchor (Stage 2)."""
+
+    beta: float = Field(gt=0)  # β
+    margin: float = Field(ge=0)  # c
+    delta: float = Field(gt=0)  # δ' of the Huber loss
+    anchor_weight: float = Field(ge=0)  # λ
+    windows: int = Field(ge=1)  # |W_i|
+    pairs_per_step: int = Field(ge=1)
+    validation_pairs: float = Field(ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
+
+
+class ObjectivesParams(ParamsSection):
+    """Per-objective settings: a ``train@<method>`` stage depends on its own objective's section only."""
+
+    flow_matching: FlowMatchingParams
+    smooth: SmoothParams
+    ipo: IpoParams
+
+
+class TrainParams(ParamsSection):
+    """Post-training (stages ``train@<method>``): shared optimisation, per-objective settings, the methods."""
+
+    common: TrainCommonParams
+    objectives: ObjectivesParams
+    methods: dict[str, MethodParams]
 
     @model_validator(mode="after")
-    def _graph(self) -> TrainSection:
+    def _graph(self) -> TrainParams:
         for name, m in self.methods.items():
             if m.init is not None and m.init not in self.methods:
                 raise ValueError(f"methods.{name}.init: unknown method {m.init!r}; known: {sorted(self.methods)}")
@@ -388,48 +418,50 @@ class TrainSection(Section):
         return self
 
 
-class MonitorConfig(Section):
+class MonitorParams(ParamsSection):
     """Offline robust semantics ρ(s, φ) (stage ``monitor``)."""
 
-    backend: Literal["vectorized", "rtamt"] = "vectorized"
-    episode_steps: int = Field(301, ge=2)  # samples per evaluated trajectory; shorter ones hold their last state
-    rtamt_check_pairs: int = Field(200, ge=0)  # random (trajectory, formula) pairs re-evaluated by rtamt
+    backend: Literal["vectorized", "rtamt"]
+    episode_steps: int = Field(ge=2)  # samples per evaluated trajectory; shorter ones hold their last state
+    rtamt_check_pairs: int = Field(ge=0)  # random (trajectory, formula) pairs re-evaluated by rtamt
 
 
-class EvalConfig(Section):
+class EvalParams(ParamsSection):
     """Closed-loop evaluation (stages ``eval@<method>``); an episode has ``monitor.episode_steps`` samples."""
 
-    actions_per_query: int = Field(40, ge=1)  # actions of each chunk executed before the next query (<= policy.chunk)
-    bootstrap_resamples: int = Field(2000, ge=100)  # percentile bootstrap of every rate
-    confidence: float = Field(0.95, gt=0, lt=1)  # level of the bootstrap intervals
+    actions_per_query: int = Field(ge=1)  # actions of each chunk executed before the next query (<= policy.chunk)
+    bootstrap_resamples: int = Field(ge=100)  # percentile bootstrap of every rate
+    confidence: float = Field(gt=0, lt=1)  # level of the bootstrap intervals
 
 
-class ReportConfig(Section):
+class ReportParams(ParamsSection):
     """The paper's tables and figures, ours beside theirs (stage ``report``)."""
 
-    rollout_examples: int = Field(3, ge=1, le=12)  # entries drawn with base vs logic_vla rollouts over the scene
+    comparisons: tuple[tuple[str, str], ...]  # (a, b): paired differences a − b on the same rollouts
+    example_methods: tuple[str, str]  # the two methods whose rollouts are drawn over the scene
+    rollout_examples: int = Field(ge=1, le=12)  # entries drawn, those where the second gains most first
 
 
-class Params(Section):
+class Params(ParamsSection):
     """The whole of params.yaml."""
 
-    seed: int = Field(0, ge=0, lt=2**32)  # global seed; every stage derives its own from it
-    rate_hz: float = Field(10.0, gt=0)  # control and sample rate: STL bounds and trajectories are in its steps
-    orchestration: OrchestrationConfig = OrchestrationConfig()
-    tracking: TrackingConfig = TrackingConfig()
-    stl: StlConfig = StlConfig()
-    formulas: FormulasConfig = FormulasConfig()
-    scenes: ScenesConfig = ScenesConfig()
-    crate: CrateConfig = CrateConfig()
-    sim: SimConfig = SimConfig()
-    render: RenderConfig = RenderConfig()
-    monitor: MonitorConfig = MonitorConfig()
-    curate: CurateConfig = CurateConfig()
-    encoder: EncoderSection = EncoderSection()
-    policy: PolicySection = PolicySection()
-    train: TrainSection = TrainSection()
-    eval: EvalConfig = EvalConfig()
-    report: ReportConfig = ReportConfig()
+    seed: int = Field(ge=0, lt=2**32)  # global seed; every stage derives its own from it
+    rate_hz: float = Field(gt=0)  # control and sample rate: STL bounds and trajectories are in its steps
+    orchestration: OrchestrationParams
+    tracking: TrackingParams
+    stl: StlParams
+    formulas: FormulasParams
+    scenes: ScenesParams
+    crate: CrateParams
+    sim: SimParams
+    render: RenderParams
+    monitor: MonitorParams
+    curate: CurateParams
+    encoder: EncoderParams
+    policy: PolicyParams
+    train: TrainParams
+    eval: EvalParams
+    report: ReportParams
 
     @model_validator(mode="after")
     def _episodes_cover_formulas_and_flights(self) -> Params:
@@ -466,6 +498,14 @@ class Params(Section):
                 f"scenes.clearance: {self.scenes.clearance} must be >= crate.margin ({self.crate.margin}) so the start "
                 "and every target connect to the roadmap"
             )
+        return self
+
+    @model_validator(mode="after")
+    def _report_names_known_methods(self) -> Params:
+        named = [m for pair in self.report.comparisons for m in pair] + list(self.report.example_methods)
+        unknown = sorted(set(named) - set(self.train.methods))
+        if unknown:
+            raise ValueError(f"report: methods {unknown} are not in train.methods ({sorted(self.train.methods)})")
         return self
 
     @model_validator(mode="after")

@@ -20,3 +20,7 @@ class ParamsError(LvlaError, ValueError):
 
 class ArtifactError(LvlaError, RuntimeError):
     """A missing, truncated, stale or foreign artifact; the message names the file and the stage to rerun."""
+
+
+class CheckpointMismatch(ArtifactError, ValueError):
+    """A checkpoint made for another model configuration; the message names every differing key."""

@@ -12,7 +12,6 @@ store that cannot be reached fails on entry, within seconds, with a :class:`Trac
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import logging
 import os
@@ -26,7 +25,7 @@ from types import TracebackType
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
 
 from lvla.errors import LvlaError
-from lvla.mappings import flatten
+from lvla.mappings import flatten, params_hash, to_json
 
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")
 os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")  # no "View run at" lines on stdout
@@ -68,26 +67,6 @@ class Tracker(Protocol):
     def log_artifact(self, path: str | Path) -> None: ...
     def log_dict(self, data: Mapping, name: str) -> None: ...
     def set_tags(self, tags: Mapping[str, str]) -> None: ...
-
-
-def _json_default(value: Any) -> Any:
-    """JSON fallback: numpy scalars/arrays via ``item``/``tolist``, sets sorted, anything else ``str``."""
-    for method in ("item", "tolist"):
-        if callable(getattr(value, method, None)):
-            return getattr(value, method)()
-    if isinstance(value, set | frozenset):
-        return sorted(value, key=str)
-    return str(value)
-
-
-def _to_json(data: Any, **kwargs: Any) -> str:
-    return json.dumps(data, default=_json_default, sort_keys=True, **kwargs)
-
-
-def params_hash(params: Mapping[str, Any]) -> str:
-    """First 16 hex chars of the sha256 of the canonical JSON (sorted keys, compact) of ``params``."""
-    canonical = _to_json(params, separators=(",", ":"), ensure_ascii=False)
-    return hashlib.sha256(canonical.encode()).hexdigest()[:16]
 
 
 def _git(root: Path, *args: str) -> str | None:
@@ -141,7 +120,7 @@ class NullTracker:
         self.artifacts.append(str(path))
 
     def log_dict(self, data: Mapping, name: str) -> None:
-        self.dicts[name] = json.loads(_to_json(data))
+        self.dicts[name] = json.loads(to_json(data))
         self.artifacts.append(name)
 
     def set_tags(self, tags: Mapping[str, str]) -> None:
@@ -324,7 +303,7 @@ class MlflowTracker:
 
         client, run_id = self._require_run()
         flat = flatten(params)
-        texts = {key: value if isinstance(value, str) else _to_json(value) for key, value in flat.items()}
+        texts = {key: value if isinstance(value, str) else to_json(value) for key, value in flat.items()}
         entries = [Param(key, _truncate(text, MAX_PARAM_VAL_LENGTH)) for key, text in texts.items()]
         for start in range(0, len(entries), _MAX_BATCH):
             client.log_batch(run_id, params=entries[start : start + _MAX_BATCH])
@@ -354,7 +333,7 @@ class MlflowTracker:
         relative = Path(name)
         with tempfile.TemporaryDirectory(prefix="lvla-artifact-") as tmp:
             file = Path(tmp, relative.name)
-            file.write_text(_to_json(data, indent=2) + "\n", encoding="utf-8")
+            file.write_text(to_json(data, indent=2) + "\n", encoding="utf-8")
             parent = relative.parent.as_posix()
             client.log_artifact(run_id, str(file), artifact_path=None if parent == "." else parent)
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 from lvla.bench.policy import bench_policy, report
-from lvla.models.policy import PolicyConfig
-from lvla.models.stl_encoder import EncoderConfig
+from tests.defaults import encoder_config, policy_config
 
 
 def test_policy_bench_reports_every_number():
-    cfg = PolicyConfig(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
-                       inference_steps=2, encoder=EncoderConfig(width=8, layers=1, out_dim=8))  # fmt: skip
+    cfg = policy_config(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
+                       inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
     result = bench_policy(cfg, batch_size=2, steps=1)
     assert result["parameters"] > 0 and result["train_samples_per_s"] > 0
     assert result["sample_latency_s_batch1"] > 0 and result["sample_latency_s_batch64"] > 0

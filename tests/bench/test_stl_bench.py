@@ -6,6 +6,7 @@ import numpy as np
 
 from lvla.bench.stl import report, run_stl_bench, synthetic_trajectories
 from lvla.cli import main
+from tests.defaults import params_with
 
 TEXTS = ["eventually[0:40](always[0:9](x >= 3.0))", "(always[5:80](z <= 2.5)) or (eventually[0:30](y >= 4.0))"]
 RANGES = [(0.5, 9.5), (0.5, 7.5), (0.2, 3.0)]
@@ -30,7 +31,8 @@ def test_bench_compares_identical_values():
 
 def test_cli_bench_runs(capsys, monkeypatch, tmp_path):
     params = tmp_path / "params.yaml"
-    params.write_text("formulas:\n  per_structure: {train: 1, unseen_parameter: 1, unseen_structure: 1}\n")
+    params.write_text(params_with({"formulas": {"per_structure": {"train": 1, "unseen_parameter": 1,
+                                                                  "unseen_structure": 1}}}))  # fmt: skip
     code = main(["bench", "stl", "--params", str(params), "--formulas", "3", "--trajectories", "4", "--scale", "10"])
     out = capsys.readouterr().out
     assert "rtamt 0.4.10 offline" in out and "values identical     : yes" in out

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from lvla.crate.model import Instance, Trajectory
+
 RATE = 1000.0  # Hz
 
 
@@ -39,7 +41,8 @@ def dense(ctrl: np.ndarray, durations: np.ndarray, order: int) -> tuple[np.ndarr
     return np.concatenate(times), np.concatenate(values)
 
 
-def problems(traj, instance, clearance: float, v_max: float, a_max: float, t_max: float) -> list[str]:  # noqa: ANN001
+def problems(traj: Trajectory, instance: Instance, clearance: float, v_max: float, a_max: float,
+             t_max: float) -> list[str]:  # fmt: skip
     """Every violated condition of the CRATE Problem (empty when admissible)."""
     ctrl, durations = traj.control_points, traj.durations
     found = []
@@ -88,7 +91,7 @@ def _continuity(ctrl: np.ndarray, durations: np.ndarray) -> list[str]:
     return []
 
 
-def samples_match(traj) -> bool:  # noqa: ANN001
+def samples_match(traj: Trajectory) -> bool:
     """The stored 10 Hz samples lie on the spline."""
     knots = np.concatenate([[0.0], np.cumsum(traj.durations)])
     for t, p in zip(traj.time, traj.position, strict=True):

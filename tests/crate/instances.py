@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lvla.crate.plan import CrateSpec, Instance
-from lvla.crate.qp import QPSettings
+from lvla.crate.plan import Instance
+from tests.defaults import crate_config
 
 WORKSPACE = np.array([[0.0, 0.0, 0.0], [10.0, 8.0, 3.2]])
 WALLS = np.array(
@@ -21,7 +21,7 @@ TARGET_A = np.array([[4.5, 6.5, 1.0], [5.1, 7.1, 1.5]])
 TARGET_B = np.array([[8.2, 1.2, 1.2], [8.8, 1.8, 1.7]])
 
 # Small and quick: a few routes and draws per instance.
-SMALL = CrateSpec(n_routes=2, timings_per_route=2, draws_per_timing=2, max_trajectories=8, qp=QPSettings())
+SMALL = crate_config(n_routes=2, timings_per_route=2, draws_per_timing=2, max_trajectories=8)
 
 
 def two_walls() -> Instance:

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from lvla.crate.plan import _attractors, _corridors, inner_box
-from lvla.crate.qp import CorridorQP, QPSettings, equality_matrix
+from lvla.crate.qp import CorridorQP, equality_matrix
 from lvla.crate.timing import allocate
 from tests.crate.instances import SMALL, two_walls
+from tests.defaults import qp_config
 
 
 def _qp():
@@ -18,7 +19,7 @@ def _qp():
     inner = np.stack([inner_box(t) for t in instance.targets])
     durations = allocate(corridor.lengths, corridor.leg_ends, 10.0, 10.0, 30.0)
     return instance, corridor, CorridorQP(corridor.boxes, dict(zip(corridor.leg_ends, inner, strict=True)), durations,
-                                          QPSettings())  # fmt: skip
+                                          qp_config())  # fmt: skip
 
 
 def test_constant_trajectory_satisfies_every_equality():

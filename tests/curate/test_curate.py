@@ -10,24 +10,23 @@ import pytest
 
 from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
-from lvla.curate.construct import CurateError, CurateSpec, curate
+from lvla.curate.construct import CurateError, curate
 from lvla.curate.entries import EntryCounts
-from lvla.curate.rules import PairRule
 from lvla.monitor.check import robustness_matrix
 from lvla.monitor.episodes import episode_signals
-from lvla.scenes.model import SceneSpec
 from lvla.scenes.tasks import make_tasks
 from lvla.scenes.warehouse import generate_warehouse
-from lvla.stl.bank import BankCounts, build_bank
+from lvla.stl.bank import BankConfig, BankCounts, build_bank
 from lvla.stl.templates import SamplerRanges
 from tests.crate.instances import SMALL
+from tests.defaults import curate_config, pair_rule, scene_config
 
-SPEC = CurateSpec(pretrain_pairs=200, unseen_parameter_pairs=40, entries=EntryCounts(2, 2, 2, 3, 0.95))
+SPEC = curate_config(pretrain_pairs=200, unseen_parameter_pairs=40, entries=EntryCounts(2, 2, 2, 3, 0.95))
 
 
 @pytest.fixture(scope="module")
 def data():
-    warehouses = [generate_warehouse(e, SceneSpec(), np.random.default_rng(e)) for e in range(2)]
+    warehouses = [generate_warehouse(e, scene_config(), np.random.default_rng(e)) for e in range(2)]
     trajectories = []
     for w in warehouses:
         for task in make_tasks(w, np.random.default_rng(10 + w.env_id)):
@@ -38,7 +37,7 @@ def data():
     first = np.stack([t.position[0] for t in trajectories])
     rollouts = rollouts.assign(sx=first[:, 0], sy=first[:, 1], sz=first[:, 2])
     ranges = SamplerRanges(("x", "y", "z"), {"x": (0.5, 9.5), "y": (0.5, 7.5), "z": (0.2, 3.0)}, 150, 5, 2)
-    bank = build_bank(BankCounts(4, 2, 6), 3, ranges, seed=0)
+    bank = build_bank(BankConfig(BankCounts(4, 2, 6), 3, ranges, 50), seed=0)
     rho = robustness_matrix(episode_signals([t.position for t in trajectories], 301), bank.text.tolist(), "xyz")
     robustness = pd.DataFrame({"traj_id": np.repeat(rollouts.traj_id, len(bank)),
                                "formula_id": np.tile(bank.formula_id, len(rollouts)), "rho": rho.ravel()})  # fmt: skip
@@ -93,7 +92,7 @@ def test_deterministic(data):
 
 def test_rules_that_remove_everything_say_which_param_to_relax(data):
     with pytest.raises(CurateError, match="pair rule G admits no pair; relax curate.max_start_distance"):
-        curate(*data, replace(SPEC, pairs=PairRule(max_start_distance=1e-9)), seed=1)
+        curate(*data, replace(SPEC, pairs=pair_rule(max_start_distance=1e-9)), seed=1)
     with pytest.raises(CurateError, match="no comparable group"):
         curate(*data, replace(SPEC, min_group_size=10_000), seed=1)
     with pytest.raises(CurateError, match="curate.entries.unseen_structure"):

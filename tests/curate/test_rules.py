@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 
 from lvla.curate.groups import rollout_groups, start_cells
-from lvla.curate.rules import PairRule, SelectionRule, cap_per_group, informative, label, match_pairs
+from lvla.curate.rules import cap_per_group, informative, label, match_pairs
+from tests.defaults import pair_rule, selection_rule
 
 # One group of five rollouts, three formulas. ε⁺ = ε⁻ = 0.1.
 #   formula 0: ρ = [0.5, 0.3, -0.4, -0.2, 0.05]  -> C⁺ {0, 1}, C⁻ {2, 3}, traj 4 ambiguous: kept
@@ -16,7 +17,7 @@ from lvla.curate.rules import PairRule, SelectionRule, cap_per_group, informativ
 RHO = {0: [0.5, 0.3, -0.4, -0.2, 0.05], 1: [0.5, 0.6, 0.7, 0.8, -0.3], 2: [0.5, 0.6, 0.7, 0.8, 0.9],
        3: [0.05, -0.05, 0.0, 0.2, -0.3]}  # fmt: skip
 STARTS = pd.DataFrame({"traj_id": range(5), "sx": [0.0, 0.1, 0.05, 0.5, 0.0], "sy": 0.0, "sz": 0.0})
-RULE = SelectionRule(eps_sat=0.1, eps_viol=0.1, sat_fraction=(0.1, 0.9), max_ambiguous_fraction=0.5)
+RULE = selection_rule(eps_sat=0.1, eps_viol=0.1, sat_fraction=(0.1, 0.9), max_ambiguous_fraction=0.5)
 
 
 def _labelled():
@@ -29,19 +30,19 @@ def test_selection_rule_f():
     kept = informative(_labelled(), RULE)
     assert kept["formula_id"].tolist() == [0, 1]
     assert kept[["n", "n_satisfying", "n_violating"]].values.tolist() == [[5, 2, 2], [5, 4, 1]]
-    strict = informative(_labelled(), SelectionRule(eps_sat=0.1, eps_viol=0.1, sat_fraction=(0.1, 0.7)))
+    strict = informative(_labelled(), selection_rule(eps_sat=0.1, eps_viol=0.1, sat_fraction=(0.1, 0.7)))
     assert strict["formula_id"].tolist() == [0]  # formula 1's 0.8 is now too easy
 
 
 def test_pair_rule_g_distance_and_cap():
     combos = informative(_labelled(), RULE)
-    pairs = match_pairs(_labelled(), combos, STARTS, PairRule(max_start_distance=0.3, max_pairs_per_positive=1))
+    pairs = match_pairs(_labelled(), combos, STARTS, pair_rule(max_start_distance=0.3, max_pairs_per_positive=1))
     # formula 0: positives 0 (x=0) and 1 (x=0.1), negatives 2 (x=0.05) and 3 (x=0.5, too far from both)
     # formula 1: positives 0..3, negative 4 (x=0): within 0.3 of 0, 1, 2; not of 3 (0.5)
     got = pairs[["formula_id", "pos_traj_id", "neg_traj_id"]].values.tolist()
     assert got == [[0, 0, 2], [0, 1, 2], [1, 0, 4], [1, 1, 4], [1, 2, 4]]
     np.testing.assert_allclose(pairs["start_distance"], [0.05, 0.05, 0.0, 0.1, 0.05])
-    wide = match_pairs(_labelled(), combos, STARTS, PairRule(max_start_distance=1.0, max_pairs_per_positive=2))
+    wide = match_pairs(_labelled(), combos, STARTS, pair_rule(max_start_distance=1.0, max_pairs_per_positive=2))
     assert wide[wide.formula_id == 0][["pos_traj_id", "neg_traj_id"]].values.tolist() == [
         [0, 2],
         [0, 3],

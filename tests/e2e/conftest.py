@@ -1,8 +1,15 @@
-"""A temporary copy of the repository in which `dvc repro` runs for real."""
+"""Temporary copies of the repository in which `dvc repro` runs for real, on the tiny profile.
+
+The whole tiny chain runs once per test session (:func:`pipeline`); a test that only reads its outputs
+uses it directly, and a test that changes something gets its own copy of the finished run
+(:func:`ran_repo`), in which everything is already up to date. :func:`tiny_repo` is a fresh copy where
+nothing has run. All copies share one Prefect server (one ``PREFECT_HOME``), stopped at the end.
+"""
 
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -10,9 +17,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 VENV_BIN = Path(sys.executable).parent
+_STAGE_LINE = re.compile(r"^(\S+):\s*$", flags=re.M)
 
 
 def _project_files() -> list[str]:
@@ -29,13 +38,13 @@ def _project_files() -> list[str]:
 class Repo:
     """A project copy with helpers to run commands in it."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, prefect_home: Path) -> None:
         self.path = path
         self.env = {
             **os.environ,
             "PATH": f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}",
             "LVLA_PROGRESS": "0",
-            "PREFECT_HOME": str(path / ".prefect"),
+            "PREFECT_HOME": str(prefect_home),
         }
 
     def run(self, *cmd: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -47,9 +56,18 @@ class Repo:
     def dvc(self, *args: str, check: bool = True) -> subprocess.CompletedProcess:
         return self.run(str(VENV_BIN / "dvc"), *args, check=check)
 
-    def set_param(self, dotted: str, value: object) -> None:
-        import yaml
+    def stale(self) -> set[str]:
+        """The stages `dvc status` reports changed (their own deps, params or outs differ from dvc.lock)."""
+        return set(_STAGE_LINE.findall(self.dvc("status").stdout))
 
+    def locked_cmd(self, stage: str) -> list[str]:
+        """The stage's resolved command line as dvc.lock records it (to run one script by hand)."""
+        return yaml.safe_load((self.path / "dvc.lock").read_text())["stages"][stage]["cmd"].split()
+
+    def params(self) -> dict:
+        return yaml.safe_load((self.path / "params.yaml").read_text())
+
+    def set_param(self, dotted: str, value: object) -> None:
         path = self.path / "params.yaml"
         data = yaml.safe_load(path.read_text())
         node = data
@@ -60,19 +78,50 @@ class Repo:
         path.write_text(yaml.safe_dump(data, sort_keys=False))
 
 
-@pytest.fixture
-def tiny_repo(tmp_path: Path) -> Iterator[Repo]:
-    """The repository copied to a temporary folder, git- and DVC-initialised, with the tiny profile applied.
+def ran(proc: subprocess.CompletedProcess) -> set[str]:
+    """The stages a `dvc repro` ran."""
+    return set(re.findall(r"Running stage '([^']+)'", proc.stdout))
 
-    A Prefect server a stage started for the copy is stopped afterwards, so none outlives the test.
-    """
-    dest = tmp_path / "lvla"
+
+def _fresh_copy(dest: Path, prefect_home: Path) -> Repo:
     for rel in _project_files():
         target = dest / rel
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(ROOT / rel, target)
-    repo = Repo(dest)
+    repo = Repo(dest, prefect_home)
     repo.run("git", "init", "-q")
     repo.run(str(VENV_BIN / "lvla"), "params", "apply", "profiles/tiny.yaml")
-    yield repo
-    repo.run(sys.executable, "-c", "from lvla.parallel import stop_server; stop_server()", check=False)
+    return repo
+
+
+@pytest.fixture(scope="session")
+def prefect_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    home = tmp_path_factory.mktemp("prefect")
+    yield home
+    env = {**os.environ, "PREFECT_HOME": str(home)}
+    subprocess.run([sys.executable, "-c", "from lvla.parallel import stop_server; stop_server()"], env=env,
+                   capture_output=True, check=False, timeout=120)  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def pipeline(tmp_path_factory: pytest.TempPathFactory, prefect_home: Path) -> tuple[Repo, subprocess.CompletedProcess]:
+    """The tiny chain, run once through `dvc repro` and committed: (the repository, the run's output)."""
+    repo = _fresh_copy(tmp_path_factory.mktemp("pipeline") / "lvla", prefect_home)
+    first = repo.dvc("repro")
+    repo.run("git", "add", "-A")
+    repo.run("git", "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "tiny run")
+    return repo, first
+
+
+@pytest.fixture
+def ran_repo(pipeline: tuple[Repo, subprocess.CompletedProcess], tmp_path: Path, prefect_home: Path) -> Repo:
+    """A copy of the finished tiny run (caches, lock, MLflow store and git history included): all up to date."""
+    dest = tmp_path / "lvla"
+    shutil.copytree(pipeline[0].path, dest, symlinks=True)
+    return Repo(dest, prefect_home)
+
+
+@pytest.fixture
+def tiny_repo(tmp_path: Path, prefect_home: Path) -> Repo:
+    """The repository copied to a temporary folder, git-initialised, with the tiny profile applied; nothing run."""
+    return _fresh_copy(tmp_path / "lvla", prefect_home)

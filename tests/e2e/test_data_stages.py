@@ -1,4 +1,4 @@
-"""`dvc repro monitor` end to end on the tiny profile: scenes -> crate -> monitor, with formulas."""
+"""The data stages of the tiny run (scenes -> crate -> monitor, formulas), their params and missing inputs."""
 
 from __future__ import annotations
 
@@ -12,19 +12,14 @@ from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_from_table
 from lvla.monitor.tables import ROBUSTNESS_SCHEMA
 from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA
 from lvla.stl.tables import BANK_SCHEMA
+from tests.e2e.conftest import ran
 
 pytestmark = pytest.mark.e2e
 
 
-def _ran(proc, stage):
-    return f"Running stage '{stage}'" in proc.stdout
-
-
-def test_monitor_chain_and_selective_reruns(tiny_repo):
-    first = tiny_repo.dvc("repro", "monitor")
-    for stage in ("formulas", "scenes", "crate", "monitor"):
-        assert _ran(first, stage), first.stdout
-    art = tiny_repo.path / "artifacts"
+def test_scenes_crate_and_monitor_outputs(pipeline):
+    repo, first = pipeline
+    art = repo.path / "artifacts"
     envs = read_table(art / "scenes/envs.parquet", ENVS_SCHEMA, "scenes")
     tasks = read_table(art / "scenes/tasks.parquet", TASKS_SCHEMA, "scenes")
     assert envs.num_rows == 2 and tasks.num_rows == 12
@@ -38,20 +33,38 @@ def test_monitor_chain_and_selective_reruns(tiny_repo):
     assert rho.num_rows == len(trajectories) * bank.num_rows
     assert "rtamt spot check max |diff| 0" in first.stdout
 
-    tiny_repo.set_param("monitor.rtamt_check_pairs", 10)  # a monitor param: only monitor reruns
-    second = tiny_repo.dvc("repro", "monitor")
-    assert _ran(second, "monitor") and not any(_ran(second, s) for s in ("formulas", "scenes", "crate"))
 
-    before = (art / "crate/trajectories.parquet").read_bytes()
-    tiny_repo.set_param("orchestration.workers", 1)  # changes no result: nothing reruns
-    assert not any(_ran(tiny_repo.dvc("repro", "monitor"), s) for s in ("scenes", "crate", "monitor"))
-    tiny_repo.dvc("repro", "--force", "crate")  # one worker now: the same bytes
-    assert (art / "crate/trajectories.parquet").read_bytes() == before
+def test_params_stale_only_their_stages_and_orchestration_none(ran_repo):
+    pairs = ran_repo.params()["monitor"]["rtamt_check_pairs"]
+    ran_repo.set_param("monitor.rtamt_check_pairs", pairs + 1)
+    assert ran_repo.stale() == {"monitor"}
+    ran_repo.set_param("monitor.rtamt_check_pairs", pairs)
+    ran_repo.set_param("orchestration.runner", "processes")  # changes no result
+    ran_repo.set_param("orchestration.workers", 2)
+    ran_repo.set_param("tracking.experiment", "elsewhere")
+    assert not ran_repo.stale()
+    before = (ran_repo.path / "artifacts/crate/trajectories.parquet").read_bytes()
+    ran_repo.dvc("repro", "--force", "--single-item", "crate")  # two worker processes now: the same bytes
+    assert (ran_repo.path / "artifacts/crate/trajectories.parquet").read_bytes() == before
+    assert not ran_repo.stale()
 
 
-def test_missing_upstream_artifact_names_the_stage(tiny_repo):
-    tiny_repo.dvc("repro", "scenes")
-    (tiny_repo.path / "artifacts/scenes/tasks.parquet").unlink()
-    failed = tiny_repo.run("python", "pipeline/crate.py", check=False)
-    assert failed.returncode == 1
+def test_missing_upstream_artifact_names_the_stage(ran_repo):
+    (ran_repo.path / "artifacts/scenes/tasks.parquet").unlink()
+    failed = ran_repo.run(*ran_repo.locked_cmd("crate"), check=False)
+    assert failed.returncode == 1 and "Traceback" not in failed.stderr
     assert "missing artifact artifacts/scenes/tasks.parquet" in failed.stderr and "dvc repro scenes" in failed.stderr
+
+
+def test_a_stage_script_without_its_paths_says_how_to_run_it(ran_repo):
+    failed = ran_repo.run("python", "pipeline/crate.py", check=False)
+    assert failed.returncode == 2 and "the following arguments are required: --envs" in failed.stderr
+
+
+def test_formulas_rerun_on_their_params_only(ran_repo):
+    bank = ran_repo.path / "artifacts/formulas/bank.parquet"
+    before = bank.read_bytes()
+    ran_repo.set_param("formulas.per_structure.unseen_parameter", 2)
+    assert "formulas" in ran_repo.stale()
+    assert ran(ran_repo.dvc("repro", "--single-item", "formulas")) == {"formulas"}
+    assert bank.read_bytes() != before

@@ -1,22 +1,21 @@
-"""The whole chain on the tiny profile through `dvc repro`: every table and figure, valid metrics, caching."""
+"""The whole chain on the tiny profile through `dvc repro`: every table and figure, valid metrics, caching that
+follows params and code exactly, byte-reproducible checkpoints."""
 
 from __future__ import annotations
 
 import json
-import re
 
 import pandas as pd
 import pytest
+
+from tests.e2e.conftest import ran
+from tests.stage_deps import closure, stage_scripts
 
 pytestmark = pytest.mark.e2e
 TABLES = ("table1_main", "table_safety", "ablation_encoder_init", "ablation_text_prompt",
           "ablation_conditioning_location", "table_dataset")  # fmt: skip
 FIGURES = ("tasks", "ablations", "rho_histograms", "rollouts")
 RATES = ("stl_sat", "nl_task", "collision", "safe")
-
-
-def _stages_run(proc) -> set[str]:
-    return set(re.findall(r"Running stage '([^']+)'", proc.stdout))
 
 
 def _check_metrics(metrics: dict, rollouts: pd.DataFrame) -> None:
@@ -33,17 +32,24 @@ def _check_metrics(metrics: dict, rollouts: pd.DataFrame) -> None:
     assert (rollouts.safe == (rollouts.nl_task & ~rollouts.collision)).all()
 
 
-def test_the_whole_pipeline_then_caching_and_selective_reruns(tiny_repo):
-    first = tiny_repo.dvc("repro")
-    assert {"report", "eval@logic_vla", "eval@base"} <= _stages_run(first)
-    root = tiny_repo.path
-    methods = [p.stem for p in (root / "artifacts/models").glob("*.pt") if p.stem != "stl_encoder"]
-    assert len(methods) == 10
+def _methods(repo) -> list[str]:
+    return list(repo.params()["train"]["methods"])
+
+
+def _stages(group: str, methods: list[str]) -> set[str]:
+    return {f"{group}@{m}" for m in methods}
+
+
+def test_the_whole_chain_writes_every_table_and_figure(pipeline):
+    repo, first = pipeline
+    methods = _methods(repo)
+    assert {"report", *_stages("train", methods), *_stages("eval", methods)} <= ran(first)
+    root = repo.path
     entries = pd.read_parquet(root / "artifacts/curate/eval_entries.parquet")
     for method in methods:
         rollouts = pd.read_parquet(root / f"artifacts/eval/{method}/rollouts.parquet")
         assert len(rollouts) == sum(len(s) for s in entries.initial_states)  # every entry x initial state
-        assert {len(t) for t in rollouts.trajectory} == {301}  # monitor.episode_steps samples
+        assert {len(t) for t in rollouts.trajectory} == {repo.params()["monitor"]["episode_steps"]}
         _check_metrics(json.loads((root / f"reports/metrics/{method}.json").read_text()), rollouts)
     for table in TABLES:
         for suffix in ("", "_vs_paper"):
@@ -52,18 +58,53 @@ def test_the_whole_pipeline_then_caching_and_selective_reruns(tiny_repo):
     for figure in FIGURES:
         assert (root / f"reports/figures/{figure}.png").stat().st_size > 10_000
     readme = (root / "reports/README.md").read_text()
-    assert "Our run reproduces" in readme and "tables/table1_main.md" in readme
+    assert "Our run reproduces" in readme and "(tables/table1_main.md)" in readme
     paired = json.loads((root / "reports/paired_comparisons.json").read_text())
+    assert set(paired) == {f"{a}_vs_{b}" for a, b in repo.params()["report"]["comparisons"]}
     for d in paired["logic_vla_vs_base"].values():
         assert -100.0 <= d["ci"][0] <= d["difference"] <= d["ci"][1] <= 100.0
 
-    assert not _stages_run(tiny_repo.dvc("repro"))  # everything cached
 
-    tiny_repo.set_param("eval.confidence", 0.9)
-    stale = set(re.findall(r"^(\S+):\s*$", tiny_repo.dvc("status").stdout, flags=re.M))
-    assert stale == {f"eval@{m}" for m in methods} | {"report"}
+def test_a_second_repro_does_nothing(pipeline):
+    assert not ran(pipeline[0].dvc("repro"))
 
-    one = tiny_repo.dvc("repro", "--single-item", "--force", "eval@logic_vla")
-    assert _stages_run(one) == {"eval@logic_vla"}
-    timings = tiny_repo.run("lvla", "timings")
-    assert "stages" in timings.stdout and (root / "reports/timings.md").is_file()
+
+def test_an_eval_param_stales_exactly_every_eval_and_the_report(ran_repo):
+    ran_repo.set_param("eval.confidence", 0.9)
+    assert ran_repo.stale() == _stages("eval", _methods(ran_repo)) | {"report"}
+
+
+def test_an_ipo_param_stales_exactly_the_ipo_stages(ran_repo):
+    ipo = [m for m, spec in ran_repo.params()["train"]["methods"].items() if spec["objective"] == "ipo"]
+    ran_repo.set_param("train.objectives.ipo.beta", 7.0)
+    assert ran_repo.stale() == _stages("train", ipo)  # their dependants rerun once their checkpoints change
+    ran_repo.set_param("train.objectives.smooth.beta", 3.0)
+    assert ran_repo.stale() == _stages("train", ipo) | {"train@smooth_1x", "train@smooth_2x"}
+
+
+def test_a_code_change_stales_every_stage_that_imports_it_and_no_other(ran_repo):
+    seeds = ran_repo.path / "src/lvla/seeds.py"
+    seeds.write_text(seeds.read_text() + "\n# a changed line\n")
+    methods = _methods(ran_repo)
+    importing = set()
+    for stage, (script, _) in stage_scripts().items():
+        if "src/lvla/seeds.py" in closure(script):
+            importing |= _stages(stage, methods) if stage in ("train", "eval") else {stage}
+    assert importing and ran_repo.stale() == importing
+
+
+def test_one_stage_reruns_alone_and_a_rerun_training_changes_no_byte(ran_repo):
+    ran_repo.set_param("orchestration.runner", "processes")  # the tiny profile fans out on one thread
+    ran_repo.set_param("orchestration.workers", 2)
+    one = ran_repo.dvc("repro", "--single-item", "--force", "eval@logic_vla")
+    assert ran(one) == {"eval@logic_vla"} and not ran_repo.stale()  # the same rollouts from two worker processes
+    again = ran_repo.dvc("repro", "--single-item", "--force", "train@stl_sft")
+    assert ran(again) == {"train@stl_sft"}
+    assert not ran_repo.stale()  # the same checkpoint bytes: eval@stl_sft, logic_vla and the rest stay cached
+    changed = ran_repo.run("git", "status", "--porcelain").stdout.splitlines()
+    assert changed == [" M params.yaml"]  # no tracked metrics file changed
+
+
+def test_timings_are_written_from_the_mlflow_runs(ran_repo):
+    timings = ran_repo.run("lvla", "timings")
+    assert "stages" in timings.stdout and (ran_repo.path / "reports/timings.md").is_file()

@@ -23,16 +23,17 @@ def _digests(root: Path) -> dict[str, str]:
     return {str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest() for p in files}
 
 
-def test_data_stages_are_byte_identical_across_runs_runners_workers_and_dask(tiny_repo, tmp_path, monkeypatch):
-    tiny_repo.dvc("repro", "curate", "render")  # processes runner, 2 workers (the tiny profile)
-    first = _digests(tiny_repo.path)
+def test_data_stages_are_byte_identical_across_runs_runners_workers_and_dask(pipeline, ran_repo, tmp_path,
+                                                                            monkeypatch):  # fmt: skip
+    tiny_repo = ran_repo
+    first = _digests(pipeline[0].path)  # threads runner, 1 worker (the tiny profile)
 
-    tiny_repo.dvc("repro", "--force", "curate", "render")  # a plain rerun
+    tiny_repo.dvc("repro", "--force", "curate", "render")  # a plain rerun of every data stage
     assert _digests(tiny_repo.path) == first
 
-    tiny_repo.set_param("orchestration.runner", "threads")
-    tiny_repo.set_param("orchestration.workers", 1)
-    tiny_repo.dvc("repro", "--force", "curate", "render")
+    tiny_repo.set_param("orchestration.runner", "processes")  # the stages that fan out, on two processes
+    tiny_repo.set_param("orchestration.workers", 2)
+    tiny_repo.dvc("repro", "--force", "--single-item", "crate", "render")
     assert _digests(tiny_repo.path) == first
 
     from distributed import LocalCluster
@@ -60,9 +61,11 @@ def _wait_for(predicate, timeout: float) -> bool:
     return False
 
 
-def test_sigkill_mid_write_leaves_no_truncated_file_and_the_next_repro_completes(tiny_repo):
-    tiny_repo.dvc("repro", "crate", "scenes")
+def test_sigkill_mid_write_leaves_no_truncated_file_and_the_next_repro_completes(ran_repo):
+    tiny_repo = ran_repo
     render = tiny_repo.path / "artifacts/render"
+    for shard in render.glob("frames-*.parquet"):
+        shard.unlink()
     proc = subprocess.Popen([str(Path(tiny_repo.env["PATH"].split(os.pathsep)[0]) / "dvc"), "repro", "render"],
                             cwd=tiny_repo.path, env=tiny_repo.env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip

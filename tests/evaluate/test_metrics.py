@@ -48,7 +48,7 @@ def _rollouts(rho, task, collision, split="seen"):
 
 def test_summary_counts_zero_robustness_as_satisfied():
     frame = _rollouts([0.0, -0.5, 1.5, 2.0], [True, True, False, True], [False, True, False, False])
-    m = summarize(frame, seed=0)["seen"]
+    m = summarize(frame, seed=0, resamples=2000, level=0.95)["seen"]
     assert m["rollouts"] == 4
     assert m["stl_sat"] == 75.0  # ρ = 0 satisfies
     assert m["nl_task"] == 75.0 and m["collision"] == 25.0 and m["safe"] == 50.0
@@ -61,25 +61,25 @@ def test_summary_counts_zero_robustness_as_satisfied():
 
 def test_summary_is_per_split():
     frame = pd.concat([_rollouts([1.0], [True], [False], "seen"), _rollouts([-1.0], [False], [True], "unseen")])
-    out = summarize(frame, seed=0)
+    out = summarize(frame, seed=0, resamples=2000, level=0.95)
     assert sorted(out) == ["seen", "unseen"] and out["seen"]["stl_sat"] == 100.0 and out["unseen"]["stl_sat"] == 0.0
 
 
 def test_bootstrap_of_a_constant_is_the_constant():
-    assert bootstrap_ci([1.0] * 20, seed=3) == (1.0, 1.0)
+    assert bootstrap_ci([1.0] * 20, seed=3, resamples=2000, level=0.95) == (1.0, 1.0)
 
 
 def test_bootstrap_covers_the_normal_approximation_of_a_proportion():
     values = np.r_[np.ones(300), np.zeros(700)]  # p = 0.3, se = sqrt(0.21 / 1000) = 0.01449
-    lo, hi = bootstrap_ci(values, seed=1, resamples=4000)
+    lo, hi = bootstrap_ci(values, seed=1, resamples=4000, level=0.95)
     assert lo == pytest.approx(0.3 - 1.96 * 0.01449, abs=0.004)
     assert hi == pytest.approx(0.3 + 1.96 * 0.01449, abs=0.004)
-    assert bootstrap_ci(values, seed=1, resamples=4000) == (lo, hi)  # seeded
+    assert bootstrap_ci(values, seed=1, resamples=4000, level=0.95) == (lo, hi)  # seeded
 
 
 def test_paired_difference_matches_on_entry_and_start():
     a = _rollouts([1.0, 1.0, -1.0, 1.0], [True] * 4, [False] * 4)
     b = _rollouts([-1.0, 1.0, -1.0, -1.0], [True] * 4, [False] * 4).iloc[::-1]  # order must not matter
-    out = paired_difference(a, b, seed=0)
+    out = paired_difference(a, b, seed=0, column="stl_sat", resamples=2000, level=0.95)
     assert out["pairs"] == 4 and out["difference"] == 50.0
     assert out["ci"][0] <= 50.0 <= out["ci"][1]

@@ -6,17 +6,17 @@ import numpy as np
 import pytest
 import torch
 
-from lvla.evaluate.rollout import Entry, EvalSettings, rollout_warehouse
+from lvla.evaluate.rollout import Entry, EvalConfig, rollout_warehouse
 from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_table
 from lvla.models.policy import Policy
 from lvla.models.processor import Normalizer, Processor
 from lvla.sim.model import complete_mjcf
-from lvla.sim.simulator import SimSettings
+from tests.defaults import sim_config
 from tests.models.test_policy import SMALL
 from tests.sim.scenes import one_box
 
 NORM = Normalizer((0.0, 0.0, 0.0), (0.3, 0.3, 0.1), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
-SETTINGS = EvalSettings(episode_steps=20, actions_per_query=6, resolution=32, sim=SimSettings(sigma_w=0.02))
+SETTINGS = EvalConfig(episode_steps=20, actions_per_query=6, resolution=32, sim=sim_config(sigma_w=0.02))
 GOAL = np.array([[[2.2, 3.7, 1.0], [2.6, 4.3, 1.5]]])  # the target in front of the red crate
 
 
@@ -82,7 +82,7 @@ class StraightAhead(torch.nn.Module):
         super().__init__()
         self.cfg = SMALL
 
-    def sample_actions(self, batch, noise):  # noqa: ANN001, ANN201
+    def sample_actions(self, batch: dict, noise: torch.Tensor) -> torch.Tensor:
         k = torch.arange(1, self.cfg.chunk + 1, dtype=torch.float32)
         offsets = torch.zeros(noise.shape)
         offsets[:, :, 0] = 0.1 * k / NORM.action_std[0]
@@ -90,7 +90,7 @@ class StraightAhead(torch.nn.Module):
 
 
 def test_collision_task_and_robustness_at_known_steps():
-    exact = EvalSettings(episode_steps=20, actions_per_query=6, resolution=32, sim=SimSettings(sigma_w=0.0))
+    exact = EvalConfig(episode_steps=20, actions_per_query=6, resolution=32, sim=sim_config(sigma_w=0.0))
     entry = Entry(7, "seen", 1, "eventually[0:20](x >= 2.5)", "fly to the front of the red crate", GOAL,
                   np.array([[2.05, 4.0, 1.4]]), (3,))  # fmt: skip
     (r,) = rollout_warehouse(StraightAhead(), Processor(SMALL, NORM), complete_mjcf(one_box()), [entry], exact)

@@ -14,11 +14,11 @@ from lvla.models.flow import euler, noisy_actions, sample_time, velocity_target
 from lvla.models.layers import JointLayer, block_mask
 from lvla.models.policy import Policy, PolicyConfig, parameter_count, set_trainable
 from lvla.models.processor import Normalizer, Processor
-from lvla.models.stl_encoder import EncoderConfig
+from tests.defaults import encoder_config, policy_config
 
-SMALL = PolicyConfig(resolution=32, width=32, expert_width=32, layers=2, heads=2, head_dim=16, chunk=8,
+SMALL = policy_config(resolution=32, width=32, expert_width=32, layers=2, heads=2, head_dim=16, chunk=8,
                      inference_steps=4, max_instruction_tokens=24, max_formula_tokens=48,
-                     encoder=EncoderConfig(width=16, layers=2, out_dim=16))  # fmt: skip
+                     encoder=encoder_config(width=16, layers=2, out_dim=16))  # fmt: skip
 NORM = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
 F1 = "(eventually[0:40](z >= 1.25)) and (always[0:30](x <= 8.5))"
 F2 = "(eventually[0:40](z >= 2.25)) and (always[0:30](x <= 8.5))"

@@ -24,20 +24,24 @@ def test_actions_are_standardised_offsets_per_chunk_index():
 def test_positions_is_differentiable():
     actions = torch.zeros(1, 2, 3, requires_grad=True)
     PER_K.positions(actions, np.zeros((1, 3))).sum().backward()
-    torch.testing.assert_close(actions.grad, torch.tensor(PER_K.action_std).expand(1, 2, 3))
+    torch.testing.assert_close(actions.grad, torch.tensor(PER_K.action_std, dtype=torch.float32).expand(1, 2, 3))
 
 
 def test_fit_gives_per_index_statistics_with_a_floor():
     offsets = np.array([[[0.0, 0.0, 0.0], [1.0, 0.0, 2.0]], [[0.0, 0.0, 0.0], [3.0, 0.0, 4.0]]])
     norm = Normalizer.fit(offsets, np.arange(14.0).reshape(2, 7))
-    assert norm.action_mean == ((0.0, 0.0, 0.0), (2.0, 0.0, 3.0))
-    assert norm.action_std == ((1e-3, 1e-3, 1e-3), (1.0, 1e-3, 1.0))
-    assert norm.state_mean == tuple(np.arange(3.5, 10.5, 1.0)) and norm.state_std == (3.5,) * 7
+    np.testing.assert_array_equal(norm.action_mean, [[0.0, 0.0, 0.0], [2.0, 0.0, 3.0]])
+    np.testing.assert_array_equal(norm.action_std, [[1e-3, 1e-3, 1e-3], [1.0, 1e-3, 1.0]])
+    np.testing.assert_array_equal(norm.state_mean, np.arange(3.5, 10.5, 1.0))
+    np.testing.assert_array_equal(norm.state_std, [3.5] * 7)
+    assert not norm.action_mean.flags.writeable  # a normaliser never changes once fitted
 
 
 @pytest.mark.parametrize("norm", [PER_K, Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (0,) * 7, (1,) * 7)])
 def test_round_trip_through_a_dict(norm):
-    assert Normalizer.from_dict(norm.to_dict()) == norm
+    data = norm.to_dict()
+    assert Normalizer.from_dict(data) == norm and all(isinstance(v, list) for v in data.values())
+    assert norm != Normalizer.from_dict({**data, "state_std": [2.0] * 7})
 
 
 def test_checkpoint_keeps_per_index_statistics(tmp_path):

@@ -5,9 +5,10 @@ from __future__ import annotations
 import pytest
 import torch
 
-from lvla.models.stl_encoder import EncoderConfig, STLEncoder
+from lvla.models.stl_encoder import STLEncoder
 from lvla.models.trajectory_encoder import RobustnessHead, TrajectoryEncoder
 from lvla.stl.graph import OPERATORS, feature_dim, graph_tensors, to_batch
+from tests.defaults import encoder_config
 
 SIGNALS = ("x", "y", "z")
 K = len(OPERATORS)
@@ -20,13 +21,10 @@ FORMULAS = [
 ]
 
 
-pytestmark = pytest.mark.usefixtures("one_torch_thread")
-
-
 @pytest.fixture(scope="module")
 def encoder() -> STLEncoder:
     torch.manual_seed(0)
-    return STLEncoder(EncoderConfig(width=32, layers=3, out_dim=16)).eval()
+    return STLEncoder(encoder_config(width=32, layers=3, out_dim=16)).eval()
 
 
 def test_output_shape_for_formulas_of_different_sizes(encoder: STLEncoder):
@@ -69,7 +67,7 @@ def test_a_one_step_bound_change_is_still_seen(encoder: STLEncoder):
 
 
 def test_normalisation_scales_bounds_and_thresholds_and_keeps_the_sentinel():
-    enc = STLEncoder(EncoderConfig(time_scale=50.0, threshold_scale=2.0))
+    enc = STLEncoder(encoder_config(time_scale=50.0, threshold_scale=2.0))
     x, _ = graph_tensors("eventually[0:100](z <= 3.0)", SIGNALS)
     out = enc.normalise(x)
     assert out[0, K : K + 2].tolist() == [0.0, 2.0]  # F[0:100] / 50
@@ -85,7 +83,7 @@ def test_normalisation_scales_bounds_and_thresholds_and_keeps_the_sentinel():
 
 def test_gradients_reach_every_parameter():
     torch.manual_seed(1)
-    enc = STLEncoder(EncoderConfig(width=16, layers=2, out_dim=8))
+    enc = STLEncoder(encoder_config(width=16, layers=2, out_dim=8))
     traj = TrajectoryEncoder(width=16, out_dim=12)
     head = RobustnessHead(8, 12, width=32)
     z = enc.encode(FORMULAS, SIGNALS)
@@ -113,4 +111,4 @@ def test_vocabulary_size_is_checked(encoder: STLEncoder):
     with pytest.raises(ValueError, match="3 signals"):
         encoder.encode(["x >= 1.0"], ("x", "y"))
     with pytest.raises(ValueError, match="positive"):
-        STLEncoder(EncoderConfig(layers=0))
+        STLEncoder(encoder_config(layers=0))

@@ -8,14 +8,14 @@ from PIL import Image
 from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
 from lvla.report.tasks_figure import tasks_figure
-from lvla.scenes.model import SceneSpec
 from lvla.scenes.tasks import make_tasks
 from lvla.scenes.warehouse import generate_warehouse
 from tests.crate.instances import SMALL
+from tests.defaults import scene_config
 
 
 def test_figure_is_written(tmp_path):
-    warehouse = generate_warehouse(0, SceneSpec(), np.random.default_rng(1))
+    warehouse = generate_warehouse(0, scene_config(), np.random.default_rng(1))
     tasks = make_tasks(warehouse, np.random.default_rng(2))
     paths = {t.task_id: [tr.position for tr in plan_instance(instance_for(warehouse, t), SMALL, 0)[0]] for t in tasks}
     frame = np.full((64, 64, 3), 128, dtype=np.uint8)

@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 
-from lvla.scenes.model import SceneSpec, Warehouse
+from lvla.scenes.model import SceneConfig, Warehouse
 from lvla.scenes.warehouse import PALETTE
 
 TOL = 1e-9
@@ -17,7 +17,7 @@ def linf_gap(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.maximum(b[0] - a[1], a[0] - b[1])))
 
 
-def check_invariants(w: Warehouse, spec: SceneSpec) -> None:
+def check_invariants(w: Warehouse, spec: SceneConfig) -> None:
     """Assert the whole data contract of one generated warehouse."""
     c = spec.clearance
     room = np.array([w.workspace_lo, w.workspace_hi])

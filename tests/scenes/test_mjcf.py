@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from lvla.scenes.mjcf import REGION_GROUP, warehouse_mjcf
-from lvla.scenes.model import SceneSpec
 from lvla.scenes.warehouse import generate_warehouse
+from tests.defaults import scene_config
 
 DRONE = """    <body name="drone" pos="{x} {y} {z}">
       <freejoint/>
@@ -19,7 +19,7 @@ DRONE = """    <body name="drone" pos="{x} {y} {z}">
 
 @pytest.fixture(scope="module")
 def warehouse():
-    return generate_warehouse(0, SceneSpec(), np.random.default_rng(0))
+    return generate_warehouse(0, scene_config(), np.random.default_rng(0))
 
 
 def _geom(model: mujoco.MjModel, name: str):
@@ -82,6 +82,6 @@ def test_drone_collides_with_obstacles(warehouse):
 
 
 def test_text_is_deterministic(warehouse):
-    again = generate_warehouse(0, SceneSpec(), np.random.default_rng(0))
+    again = generate_warehouse(0, scene_config(), np.random.default_rng(0))
     assert warehouse_mjcf(warehouse) == warehouse_mjcf(again)
     assert "e-" not in warehouse_mjcf(warehouse)  # no float noise such as 1.0000000000000002e-05

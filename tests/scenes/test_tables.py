@@ -9,7 +9,6 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from lvla.scenes.model import SceneSpec
 from lvla.scenes.tables import (
     ENVS_SCHEMA,
     TASKS_SCHEMA,
@@ -20,11 +19,12 @@ from lvla.scenes.tables import (
 )
 from lvla.scenes.tasks import make_tasks
 from lvla.scenes.warehouse import generate_warehouse
+from tests.defaults import scene_config
 
 
 @pytest.fixture(scope="module")
 def scenes():
-    warehouses = [generate_warehouse(i, SceneSpec(), np.random.default_rng(i)) for i in range(4)]
+    warehouses = [generate_warehouse(i, scene_config(), np.random.default_rng(i)) for i in range(4)]
     tasks = [t for w in warehouses for t in make_tasks(w, np.random.default_rng(100 + w.env_id))]
     return warehouses, tasks
 
@@ -77,7 +77,7 @@ def test_round_trip_through_parquet(scenes):
 
 def test_identical_input_gives_identical_bytes(scenes):
     warehouses, tasks = scenes
-    again = [generate_warehouse(i, SceneSpec(), np.random.default_rng(i)) for i in range(4)]
+    again = [generate_warehouse(i, scene_config(), np.random.default_rng(i)) for i in range(4)]
     assert envs_table(warehouses).schema.metadata is None
     assert _parquet_bytes(envs_table(warehouses)) == _parquet_bytes(envs_table(again))
     assert _parquet_bytes(tasks_table(tasks)) == _parquet_bytes(tasks_table(list(tasks)))

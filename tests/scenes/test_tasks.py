@@ -5,15 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lvla.scenes.model import SceneSpec, Target
+from lvla.scenes.model import Target
 from lvla.scenes.tasks import FAMILIES, instruction_text, make_tasks
 from lvla.scenes.warehouse import generate_warehouse
+from tests.defaults import scene_config
 
 LENGTHS = {"reach": 1, "reach_two": 2, "reach_three": 3, "reach_and_return": 2, "two_and_return": 3, "reverse_two": 2}
 
 
 def _tasks(seed: int):
-    w = generate_warehouse(seed, SceneSpec(), np.random.default_rng(seed))
+    w = generate_warehouse(seed, scene_config(), np.random.default_rng(seed))
     return w, make_tasks(w, np.random.default_rng(1000 + seed))
 
 

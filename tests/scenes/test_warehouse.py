@@ -11,15 +11,16 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from lvla.scenes.model import Obstacle, SceneSpec, Target, Warehouse
+from lvla.scenes.model import Obstacle, SceneConfig, Target, Warehouse
 from lvla.scenes.solvability import grid_axes, reachable_nodes, unreachable_targets
 from lvla.scenes.warehouse import generate_warehouse
+from tests.defaults import scene_config
 from tests.scenes.helpers import check_invariants, linf_gap
 
-SPEC = SceneSpec()
+SPEC = scene_config()
 
 
-def _generate(seed: int, spec: SceneSpec = SPEC, env_id: int = 0) -> Warehouse:
+def _generate(seed: int, spec: SceneConfig = SPEC, env_id: int = 0) -> Warehouse:
     return generate_warehouse(env_id, spec, np.random.default_rng(seed))
 
 
@@ -59,9 +60,9 @@ def test_invariants_and_solvability_over_seeds(seed):
 @pytest.mark.parametrize(
     "spec",
     [
-        SceneSpec(n_shelves=(4, 4), n_crates=(6, 6), n_pallets=(3, 3), n_tables=(2, 2)),
-        SceneSpec(workspace=(14.0, 10.0, 4.0), clearance=0.4, grid_step=0.2, n_targets=(8, 12)),
-        SceneSpec(grid_step=0.5, min_gap=0.3, n_shelves=(0, 1), n_crates=(6, 8)),
+        scene_config(n_shelves=(4, 4), n_crates=(6, 6), n_pallets=(3, 3), n_tables=(2, 2)),
+        scene_config(workspace=(14.0, 10.0, 4.0), clearance=0.4, grid_step=0.2, n_targets=(8, 12)),
+        scene_config(grid_step=0.5, min_gap=0.3, n_shelves=(0, 1), n_crates=(6, 8)),
     ],
     ids=["crowded", "big-room", "coarse-grid"],
 )
@@ -155,18 +156,18 @@ def test_matches_a_plain_python_bfs():
 
 def test_huge_clearance_raises_a_clear_error():
     with pytest.raises(ValueError, match="clearance"):
-        _generate(0, SceneSpec(clearance=1.4))
+        _generate(0, scene_config(clearance=1.4))
 
 
 def test_too_few_targets_raises_and_names_fields_to_relax():
-    spec = SceneSpec(clearance=1.0, max_resamples=10)
+    spec = scene_config(clearance=1.0, max_resamples=10)
     with pytest.raises(ValueError, match="max_resamples=10") as info:
         _generate(0, spec)
     assert "n_targets" in str(info.value) and "clearance" in str(info.value)
 
 
 def test_unreachable_targets_are_named_in_the_error():
-    spec = SceneSpec(grid_step=3.0, max_resamples=5)
+    spec = scene_config(grid_step=3.0, max_resamples=5)
     with pytest.raises(ValueError, match="unreachable from S: the ") as info:
         _generate(0, spec)
     assert "grid_step" in str(info.value)
@@ -176,14 +177,6 @@ def test_crowded_layout_raises_and_names_fields_to_relax():
     with pytest.raises(ValueError, match="no room for obstacle") as info:
         _generate(0, replace(SPEC, min_gap=3.0, max_resamples=3))
     assert "min_gap" in str(info.value) and "n_crates" in str(info.value)
-
-
-@pytest.mark.parametrize(
-    "fields", [{"n_crates": (4, 2)}, {"n_targets": (3, 8)}, {"grid_step": 0.0}, {"max_resamples": 0}]
-)
-def test_invalid_specs_are_refused(fields):
-    with pytest.raises(ValueError, match="SceneSpec"):
-        SceneSpec(**fields)
 
 
 def test_targets_clear_of_obstacles_by_exactly_checked_gaps():

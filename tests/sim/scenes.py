@@ -10,7 +10,7 @@ RED = (0.85, 0.1, 0.1, 1.0)
 START = ((0.8, 3.8, 1.3), (1.2, 4.2, 1.5))
 
 
-def one_box(lo=(3.0, 3.0, 0.0), hi=(4.0, 5.0, 2.5), rgba=RED) -> Warehouse:  # noqa: ANN001
+def one_box(lo: tuple = (3.0, 3.0, 0.0), hi: tuple = (4.0, 5.0, 2.5), rgba: tuple = RED) -> Warehouse:
     """A 10 x 8 x 3.2 room with a single red box in front of a drone that starts at x ≈ 1 facing +x."""
     box = Obstacle("red crate", "crate", "red", rgba, lo, hi)
     pad = Target(0, "the start pad", -1, START[0], START[1])

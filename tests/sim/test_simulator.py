@@ -7,15 +7,15 @@ import pytest
 
 from lvla.crate.generate import instance_for
 from lvla.crate.plan import plan_instance
-from lvla.scenes.model import SceneSpec
 from lvla.scenes.tasks import make_tasks
 from lvla.scenes.warehouse import generate_warehouse
 from lvla.sim.model import complete_mjcf
-from lvla.sim.simulator import BatchSimulator, SimSettings
+from lvla.sim.simulator import BatchSimulator
 from tests.crate.instances import SMALL
+from tests.defaults import scene_config, sim_config
 from tests.sim.scenes import empty, line, one_box
 
-EXACT = SimSettings(sigma_w=0.0)
+EXACT = sim_config(sigma_w=0.0)
 
 
 def test_flying_into_a_box_is_a_collision_at_the_right_step():
@@ -35,7 +35,7 @@ def test_a_fast_step_does_not_jump_through_a_thin_box():
 
 
 def test_velocity_limit_per_axis():
-    sim = BatchSimulator(complete_mjcf(empty()), SimSettings(sigma_w=0.0, v_max=2.0))
+    sim = BatchSimulator(complete_mjcf(empty()), sim_config(sigma_w=0.0, v_max=2.0))
     sim.reset(np.array([[1.0, 1.0, 1.0]]), seeds=[0])
     sim.execute(np.array([[[9.0, 1.05, 1.0]] * 3]))
     steps = np.diff(sim.trajectory()[0], axis=0)
@@ -44,7 +44,7 @@ def test_velocity_limit_per_axis():
 
 
 def test_disturbance_is_seeded_and_batched_equals_one_by_one():
-    xml, settings = complete_mjcf(empty()), SimSettings(sigma_w=0.05)
+    xml, settings = complete_mjcf(empty()), sim_config(sigma_w=0.05)
     starts = np.array([[2.0, 2.0, 1.0], [5.0, 4.0, 1.5], [7.0, 6.0, 2.0]])
     chunks = np.repeat(starts[:, None, :], 5, axis=1) + [0.1, 0.0, 0.0]
     batch = BatchSimulator(xml, settings)
@@ -64,7 +64,7 @@ def test_disturbance_is_seeded_and_batched_equals_one_by_one():
 
 
 def test_dynamic_mode_tracks_and_collides():
-    sim = BatchSimulator(complete_mjcf(one_box()), SimSettings(mode="dynamic", sigma_w=0.0))
+    sim = BatchSimulator(complete_mjcf(one_box()), sim_config(mode="dynamic", sigma_w=0.0))
     sim.reset(np.array([[1.0, 1.0, 1.0], [2.05, 4.0, 1.4]]), seeds=[0, 1])
     hover = np.repeat(np.array([[[1.5, 1.2, 1.3]], [[3.5, 4.0, 1.4]]]), 30, axis=1)
     flags = sim.execute(hover)
@@ -85,7 +85,7 @@ def test_observe_returns_frames_and_states():
 
 def test_replaying_certified_demonstrations_never_collides():
     """CRATE certifies δ-clearance and the drone fits in δ: flown exactly, no contact at all."""
-    warehouse = generate_warehouse(0, SceneSpec(), np.random.default_rng(4))
+    warehouse = generate_warehouse(0, scene_config(), np.random.default_rng(4))
     sim = BatchSimulator(complete_mjcf(warehouse), EXACT)
     for task in make_tasks(warehouse, np.random.default_rng(5)):
         trajectories, _ = plan_instance(instance_for(warehouse, task), SMALL, seed=task.task_id)

@@ -16,7 +16,7 @@ predicates = st.builds(Predicate, st.sampled_from(SIGNALS), st.sampled_from(("<=
 
 
 @st.composite
-def bounds(draw, max_b: int = 12) -> tuple[int, int]:  # noqa: ANN001
+def bounds(draw: st.DrawFn, max_b: int = 12) -> tuple[int, int]:
     a = draw(st.integers(0, max_b))
     return a, draw(st.integers(a, max_b))
 

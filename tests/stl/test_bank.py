@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from lvla.stl.bank import BankCounts, BankError, build_bank
+from lvla.stl.bank import BankConfig, BankCounts, BankError, build_bank
 from lvla.stl.parser import parse
 from lvla.stl.tables import split_counts, structures_of
 from lvla.stl.templates import SamplerRanges
@@ -14,7 +14,7 @@ RANGES = SamplerRanges(("x", "y", "z"), {"x": (0.5, 9.5), "y": (0.5, 7.5), "z": 
 
 @pytest.fixture(scope="module")
 def bank():
-    return build_bank(BankCounts(3, 2, 4), 3, RANGES, seed=11)
+    return build_bank(BankConfig(BankCounts(3, 2, 4), 3, RANGES, 50), seed=11)
 
 
 def test_split_sizes(bank):
@@ -37,15 +37,15 @@ def test_every_formula_distinct_and_parsable(bank):
 
 
 def test_deterministic_and_splits_independent(bank):
-    again = build_bank(BankCounts(3, 2, 4), 3, RANGES, seed=11)
+    again = build_bank(BankConfig(BankCounts(3, 2, 4), 3, RANGES, 50), seed=11)
     assert again.equals(bank)
-    more_unseen = build_bank(BankCounts(3, 5, 4), 3, RANGES, seed=11)
+    more_unseen = build_bank(BankConfig(BankCounts(3, 5, 4), 3, RANGES, 50), seed=11)
     train = lambda b: b.loc[b.split == "train", "text"].tolist()  # noqa: E731
     assert train(more_unseen) == train(bank)
-    assert train(build_bank(BankCounts(3, 2, 4), 3, RANGES, seed=12)) != train(bank)
+    assert train(build_bank(BankConfig(BankCounts(3, 2, 4), 3, RANGES, 50), seed=12)) != train(bank)
 
 
 def test_too_narrow_ranges_fail_with_reason():
     narrow = SamplerRanges(("x",), {"x": (1.0, 1.001)}, 10, 10, 0)
     with pytest.raises(BankError, match="too narrow"):
-        build_bank(BankCounts(5, 1, 1), 1, narrow, seed=0, max_attempts=5)
+        build_bank(BankConfig(BankCounts(5, 1, 1), 1, narrow, 5), seed=0)

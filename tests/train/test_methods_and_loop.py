@@ -6,29 +6,31 @@ import numpy as np
 import pytest
 import torch
 
+from lvla.errors import ArtifactError
 from lvla.models.checkpoint import save_policy
 from lvla.models.encoder_checkpoint import save_encoder
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.tracking import NullTracker
 from lvla.train.data import bc_samples
-from lvla.train.loop import LoopSettings, lr_factor, train_loop
-from lvla.train.methods import MethodSpec, build_policy, method_config
-from lvla.train.objectives import ObjectiveSettings, flow_matching_step
+from lvla.train.loop import lr_factor, train_loop
+from lvla.train.methods import build_policy, method_policy_config
+from lvla.train.objectives import flow_matching_step
+from tests.defaults import loop_config, method, objective_config
 from tests.train.toy import NORM, config, demonstrations
 
-SFT = MethodSpec("stl_sft", "flow_matching", "d_plus", "base", "graph", "prefix", "pretrained", 3)
-LOGIC = MethodSpec("logic_vla", "ipo", "pairs", "stl_sft", "graph", "prefix", "pretrained", 3)
+SFT = method("stl_sft", steps=3)
+LOGIC = method("logic_vla", steps=3)
 
 
 def test_base_into_stl_sft_keeps_every_shared_weight_and_loads_the_encoder(tmp_path):
     torch.manual_seed(0)
     base = Policy(config(spec_input="none"))
-    save_policy(tmp_path / "base.pt", base, NORM)
-    cfg = method_config(SFT, config())
+    save_policy(tmp_path / "base.pt", base, NORM, extra={"method": {"name": "base"}})
+    cfg = method_policy_config(SFT, config())
     encoder_src = Policy(cfg).stl_encoder
     save_encoder(encoder_src, cfg.encoder, ("x", "y", "z"), tmp_path / "stl_encoder.pt")
-    policy, normalizer, reference = build_policy(SFT, cfg, tmp_path, seed=5)
+    policy, normalizer, reference = build_policy(SFT, cfg, tmp_path / "base.pt", tmp_path / "stl_encoder.pt", seed=5)
     assert normalizer == NORM and reference is None
     own = policy.state_dict()
     for key, value in base.state_dict().items():
@@ -38,19 +40,26 @@ def test_base_into_stl_sft_keeps_every_shared_weight_and_loads_the_encoder(tmp_p
 
 
 def test_stage_two_starts_from_its_parent_with_a_frozen_copy(tmp_path):
-    cfg = method_config(LOGIC, config())
+    cfg = method_policy_config(LOGIC, config())
     parent = Policy(cfg)
-    save_policy(tmp_path / "stl_sft.pt", parent, NORM)
-    policy, _, reference = build_policy(LOGIC, cfg, tmp_path, seed=1)
+    save_policy(tmp_path / "stl_sft.pt", parent, NORM, extra={"method": {"name": "stl_sft"}})
+    policy, _, reference = build_policy(LOGIC, cfg, tmp_path / "stl_sft.pt", None, seed=1)
     for key, value in parent.state_dict().items():
         assert torch.equal(policy.state_dict()[key], value) and torch.equal(reference.state_dict()[key], value)
     assert not any(p.requires_grad for p in reference.parameters())
     with pytest.raises(ValueError, match="same config"):
-        build_policy(LOGIC, method_config(LOGIC, config(n_spec=2)), tmp_path, seed=1)
+        build_policy(LOGIC, method_policy_config(LOGIC, config(n_spec=2)), tmp_path / "stl_sft.pt", None, seed=1)
+
+
+def test_an_init_checkpoint_of_another_method_is_refused(tmp_path):
+    cfg = method_policy_config(LOGIC, config())
+    save_policy(tmp_path / "other.pt", Policy(cfg), NORM, extra={"method": {"name": "prompt_sft"}})
+    with pytest.raises(ArtifactError, match="checkpoint of 'prompt_sft', not of 'stl_sft'"):
+        build_policy(LOGIC, cfg, tmp_path / "other.pt", None, seed=1)
 
 
 def test_lr_schedule():
-    s = LoopSettings(steps=100, warmup=10)
+    s = loop_config(100, warmup=10)
     assert lr_factor(0, s) == pytest.approx(0.1) and lr_factor(9, s) == pytest.approx(1.0)
     assert lr_factor(99, s) == pytest.approx(0.1, abs=0.01) and lr_factor(50, s) < lr_factor(20, s)
 
@@ -59,7 +68,7 @@ def _run(tmp_path, steps, crash_at=None):
     demos, cfg = demonstrations(), config(spec_input="none")
     torch.manual_seed(0)
     policy = Policy(cfg)
-    processor, samples, s = Processor(cfg, NORM), bc_samples(demos), ObjectiveSettings(batch_size=4)
+    processor, samples, s = Processor(cfg, NORM), bc_samples(demos), objective_config(batch_size=4)
     count = {"n": 0}
 
     def step(generator):
@@ -68,7 +77,7 @@ def _run(tmp_path, steps, crash_at=None):
             raise KeyboardInterrupt("killed")
         return flow_matching_step(policy, processor, demos, samples, s, generator, torch.device("cpu"))
 
-    settings = LoopSettings(steps, lr=1e-3, warmup=2, save_every=3, log_every=1)
+    settings = loop_config(steps, lr=1e-3, warmup=2, save_every=3, log_every=1)
     train_loop(policy, step, settings, NullTracker(), 0, tmp_path / "state.pt", "fp", "t")
     return policy
 
@@ -94,9 +103,9 @@ def test_a_state_from_other_inputs_is_ignored(tmp_path, capsys):
 
     def step(generator):
         calls.append(1)
-        return flow_matching_step(policy, processor, demos, samples, ObjectiveSettings(batch_size=4), generator,
+        return flow_matching_step(policy, processor, demos, samples, objective_config(batch_size=4), generator,
                                   torch.device("cpu"))  # fmt: skip
 
-    train_loop(policy, step, LoopSettings(4, warmup=1), NullTracker(), 0, tmp_path / "state.pt", "other", "t")
+    train_loop(policy, step, loop_config(4, warmup=1), NullTracker(), 0, tmp_path / "state.pt", "other", "t")
     assert len(calls) == 4 and "starting over" in capsys.readouterr().err
     assert np.isfinite(sum(p.sum().item() for p in policy.parameters()))

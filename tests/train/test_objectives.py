@@ -10,9 +10,8 @@ from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.tracking import NullTracker
 from lvla.train.data import bc_samples, sft_samples
-from lvla.train.loop import LoopSettings, train_loop
+from lvla.train.loop import train_loop
 from lvla.train.objectives import (
-    ObjectiveSettings,
     flow_matching_step,
     ipo_step,
     pair_batch,
@@ -20,6 +19,7 @@ from lvla.train.objectives import (
     smooth_step,
     trajectory_losses,
 )
+from tests.defaults import loop_config, objective_config
 from tests.train.toy import NORM, config, demonstrations
 
 DEVICE = torch.device("cpu")
@@ -32,7 +32,7 @@ def _sft_samples(demos):
 
 def test_pairs_share_gamma_and_epsilon_across_windows_and_models():
     demos, cfg = demonstrations(), config()
-    s = ObjectiveSettings(windows=3, pairs_per_step=3)
+    s = objective_config(windows=3, pairs_per_step=3)
     generator = torch.Generator().manual_seed(0)
     batch, a_pos, a_neg, eps, gamma = pair_batch(Processor(cfg, NORM), demos, PAIRS, s, generator, DEVICE)
     assert eps.shape == (9, cfg.chunk, 3) and gamma.shape == (9,)
@@ -63,7 +63,7 @@ def test_smooth_term_gradient_reaches_the_policy():
     for weight in (0.0, 1.0):
         torch.manual_seed(0)
         policy = Policy(cfg)
-        s = ObjectiveSettings(batch_size=4, smooth_weight=weight)
+        s = objective_config(batch_size=4, smooth_weight=weight)
         generator = torch.Generator().manual_seed(1)
         loss, logs, _ = smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, generator, DEVICE)
         loss.backward()
@@ -80,7 +80,7 @@ def _train(step, policy, steps=60):
         losses.append(loss.item())
         return loss, logs, n
 
-    train_loop(policy, recording, LoopSettings(steps, lr=3e-3, warmup=2, save_every=10**6, log_every=10),
+    train_loop(policy, recording, loop_config(steps, lr=3e-3, warmup=2, save_every=10**6, log_every=10),
                NullTracker(), 0, state_path=_tmp_state(), fingerprint="x", desc="test")  # fmt: skip
     return np.mean(losses[:5]), np.mean(losses[-5:])
 
@@ -99,7 +99,7 @@ def test_flow_matching_methods_lower_their_loss(spec, location):
     torch.manual_seed(0)
     policy = Policy(cfg)
     samples = bc_samples(demos) if spec == "none" else _sft_samples(demos)
-    s = ObjectiveSettings(batch_size=8)
+    s = objective_config(batch_size=8)
     first, last = _train(
         lambda g: flow_matching_step(policy, Processor(cfg, NORM), demos, samples, s, g, DEVICE), policy
     )
@@ -110,7 +110,7 @@ def test_smooth_method_lowers_its_loss():
     demos, cfg = demonstrations(), config()
     torch.manual_seed(0)
     policy = Policy(cfg)
-    s = ObjectiveSettings(batch_size=8, smooth_weight=0.5)
+    s = objective_config(batch_size=8, smooth_weight=0.5)
     first, last = _train(lambda g: smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, g, DEVICE),
                          policy)  # fmt: skip
     assert last < first
@@ -124,7 +124,7 @@ def test_ipo_lowers_its_loss_and_moves_delta_up():
     reference.load_state_dict(policy.state_dict())
     for p in reference.parameters():
         p.requires_grad_(False)
-    s = ObjectiveSettings(windows=2, pairs_per_step=3, ipo_beta=5.0, ipo_margin=1.0)
+    s = objective_config(windows=2, pairs_per_step=3, ipo_beta=5.0, ipo_margin=1.0)
     processor = Processor(cfg, NORM)
     before = preference_fractions(policy, reference, processor, demos, PAIRS, s, 7, DEVICE)
     assert before["delta_positive"] == 0.0  # Δ = 0 while the policy is its reference
@@ -143,7 +143,7 @@ def test_steps_are_reproducible_from_the_generator():
         generator = torch.Generator().manual_seed(3)
         processor = Processor(cfg, NORM)
         loss, _, _ = flow_matching_step(
-            policy, processor, demos, bc_samples(demos), ObjectiveSettings(), generator, DEVICE
+            policy, processor, demos, bc_samples(demos), objective_config(), generator, DEVICE
         )
         out.append(loss.item())
     assert out[0] == out[1]

@@ -9,21 +9,19 @@ import torch
 
 from lvla.artifacts import ArtifactError
 from lvla.models.encoder_checkpoint import load_encoder, save_encoder
-from lvla.models.stl_encoder import EncoderConfig, STLEncoder
+from lvla.models.stl_encoder import STLEncoder
 from lvla.stl.parser import to_text
 from lvla.stl.robustness import robustness
 from lvla.stl.templates import STRUCTURES, SamplerRanges, sample_formula
 from lvla.tracking import NullTracker
 from lvla.train.huber import huber
-from lvla.train.pretrain import PretrainConfig, pretrain_encoder
+from lvla.train.pretrain import pretrain_encoder
+from tests.defaults import encoder_config, pretrain_config
 
 SIGNALS = ("x", "y", "z")
 T = 101
-ENC = EncoderConfig(width=32, layers=3, out_dim=32)
-CFG = PretrainConfig(epochs=12, batch_size=64, lr=3e-3, traj_width=32, head_width=64, seed=3)
-
-
-pytestmark = pytest.mark.usefixtures("one_torch_thread")
+ENC = encoder_config(width=32, layers=3, out_dim=32)
+CFG = pretrain_config(epochs=12, batch_size=64, lr=3e-3, traj_width=32, head_width=64, seed=3)
 
 
 def test_huber_by_hand():
@@ -97,9 +95,9 @@ def test_metrics_are_logged_per_epoch(trained):
 def test_same_seed_gives_identical_weights(synthetic):
     texts, traj, pairs = synthetic
     small = pairs[pairs["formula_id"] < 108].iloc[::3]
-    cfg = PretrainConfig(epochs=1, batch_size=64, traj_width=16, head_width=16, seed=11)
+    cfg = pretrain_config(epochs=1, batch_size=64, traj_width=16, head_width=16, seed=11)
     runs = [pretrain_encoder(ENC, cfg, SIGNALS, texts, traj, small, NullTracker())[0] for _ in range(2)]
-    other = pretrain_encoder(ENC, PretrainConfig(**{**cfg.__dict__, "seed": 12}), SIGNALS, texts, traj, small,
+    other = pretrain_encoder(ENC, pretrain_config(**{**cfg.__dict__, "seed": 12}), SIGNALS, texts, traj, small,
                              NullTracker())[0]  # fmt: skip
     a, b, c = (r.state_dict() for r in (*runs, other))
     assert all(torch.equal(a[k], b[k]) for k in a)
@@ -121,7 +119,7 @@ def test_checkpoint_round_trip(trained, tmp_path):
 def test_checkpoint_mismatch_names_the_keys(trained, tmp_path):
     encoder, _, _ = trained
     path = save_encoder(encoder, ENC, SIGNALS, tmp_path / "enc.pt")
-    other = EncoderConfig(width=64, layers=3, out_dim=16)
+    other = encoder_config(width=64, layers=3, out_dim=16)
     with pytest.raises(ValueError) as err:
         load_encoder(path, expected_cfg=other)
     assert "checkpoint config differs from the params in: out_dim (checkpoint 32, params 16), width " in str(err.value)

@@ -8,12 +8,12 @@ import numpy as np
 
 from lvla.models.policy import PolicyConfig
 from lvla.models.processor import Normalizer
-from lvla.models.stl_encoder import EncoderConfig
 from lvla.train.data import Demonstrations
+from tests.defaults import encoder_config, policy_config
 
-CFG = PolicyConfig(resolution=16, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=6,
+CFG = policy_config(resolution=16, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=6,
                    inference_steps=2, max_instruction_tokens=16, max_formula_tokens=48,
-                   encoder=EncoderConfig(width=8, layers=1, out_dim=8))  # fmt: skip
+                   encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
 FORMULAS = {0: "eventually[0:20](x >= 2.0)", 1: "always[0:30](z <= 1.5)"}
 NORM = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (1.5, 1.0, 1.0, 0, 0, 0, 0), (1.0, 1.0, 0.5, 1, 1, 1, 1))
 
@@ -33,5 +33,5 @@ def demonstrations(seed: int = 0) -> Demonstrations:
                           frames_arr[:, ::-1].copy(), np.stack(states), FORMULAS, CFG.chunk, 40)  # fmt: skip
 
 
-def config(**overrides) -> PolicyConfig:  # noqa: ANN003
+def config(**overrides: object) -> PolicyConfig:
     return replace(CFG, **overrides)

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from lvla.crate.generate import generate
-from lvla.crate.plan import CrateSpec, Instance, _attractors, _corridors, inner_box
+from lvla.crate.plan import CrateConfig, Instance, _attractors, _corridors, inner_box
 from lvla.crate.qp import CorridorQP
 from lvla.crate.quiet import native_stdout_silenced
 from lvla.crate.timing import allocate
@@ -33,7 +33,7 @@ class ReuseResult:
         return self.reuse_per_s / self.fresh_per_s
 
 
-def _groups(instances: Sequence[Instance], spec: CrateSpec, draws: int, rng: np.random.Generator) -> list:
+def _groups(instances: Sequence[Instance], spec: CrateConfig, draws: int, rng: np.random.Generator) -> list:
     """Per corridor: its QP inputs at one timing and ``draws`` (start, attractors) draws."""
     groups = []
     for instance in instances:
@@ -47,13 +47,13 @@ def _groups(instances: Sequence[Instance], spec: CrateSpec, draws: int, rng: np.
     return groups
 
 
-def bench_reuse(instances: Sequence[Instance], spec: CrateSpec, draws: int = 30, seed: int = 0) -> ReuseResult:
+def bench_reuse(instances: Sequence[Instance], spec: CrateConfig, draws: int = 30, seed: int = 0) -> ReuseResult:
     """Solves per second (3 axes per draw) with one OSQP set-up per timing vs one per draw, same draws."""
     with native_stdout_silenced():
         return _timed_reuse(_groups(instances, spec, draws, np.random.default_rng(seed)), spec)
 
 
-def _timed_reuse(groups: list, spec: CrateSpec) -> ReuseResult:
+def _timed_reuse(groups: list, spec: CrateConfig) -> ReuseResult:
     start = time.perf_counter()
     reuse = []
     for boxes, reach, durations, picks in groups:
@@ -70,7 +70,7 @@ def _timed_reuse(groups: list, spec: CrateSpec) -> ReuseResult:
     return ReuseResult(n, n / t_reuse, n / t_fresh, reuse.count("solved"), fresh.count("solved"))
 
 
-def bench_scale(instances: Sequence[Instance], spec: CrateSpec, seed: int, **fan_out: Any) -> tuple[float, int, dict]:
+def bench_scale(instances: Sequence[Instance], spec: CrateConfig, seed: int, **fan_out: Any) -> tuple[float, int, dict]:
     """Wall time of the crate stage's work (fan-out included) at the given scale."""
     start = time.perf_counter()
     trajectories, per_task = generate(instances, spec, seed, **fan_out)

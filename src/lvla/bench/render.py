@@ -13,7 +13,7 @@ import numpy as np
 from lvla.parallel import fan_out
 from lvla.sim.frames import Shard, render_shard
 from lvla.sim.render import CAMERAS, SceneRenderer, mujoco, set_pose
-from lvla.sim.simulator import BatchSimulator, SimSettings
+from lvla.sim.simulator import BatchSimulator, SimConfig
 
 TARGET_SCALING = 1.7
 
@@ -50,9 +50,10 @@ def _fields(s: Shard) -> tuple[Any, ...]:
     return (s.traj_ids, s.env_ids, s.positions, s.velocities, s.models, s.resolution, s.stride, s.smoothing)
 
 
-def closed_loop_steps(xml: str, starts: np.ndarray, resolution: int, queries: int = 3, chunk: int = 40) -> float:
+def closed_loop_steps(xml: str, starts: np.ndarray, sim_config: SimConfig, resolution: int, queries: int = 3,
+                      chunk: int = 40) -> float:  # fmt: skip
     """Simulator steps per second for len(starts) rollouts, rendering both cameras at every query."""
-    sim = BatchSimulator(xml, SimSettings(sigma_w=0.01), resolution=resolution)
+    sim = BatchSimulator(xml, sim_config, resolution=resolution)
     sim.reset(starts, seeds=list(range(len(starts))))
     rng = np.random.default_rng(0)
     start = time.perf_counter()

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
@@ -51,7 +52,10 @@ class StlBenchResult:
         return self.vectorized_per_s / self.rtamt_per_s
 
 
-def _timed(fn, *args):  # noqa: ANN001, ANN202
+_T = TypeVar("_T")
+
+
+def _timed(fn: Callable[..., _T], *args: object) -> tuple[_T, float]:
     start = time.perf_counter()
     out = fn(*args)
     return out, time.perf_counter() - start

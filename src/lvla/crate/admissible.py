@@ -14,7 +14,7 @@ import numpy as np
 from lvla.crate.bezier import derivative_matrix
 from lvla.crate.geometry import boxes_overlap_interior, inflate, shrink
 from lvla.crate.model import Instance, Trajectory
-from lvla.crate.plan import CrateSpec
+from lvla.crate.plan import CrateConfig
 
 EXACT = 1e-9  # m: rounding slack for conditions that hold exactly by construction
 REST = 1e-6  # m/s, m/s²: speed and acceleration counted as rest
@@ -58,7 +58,7 @@ def _derivative_bounds(traj: Trajectory, order: int) -> float:
     )
 
 
-def violations(traj: Trajectory, instance: Instance, spec: CrateSpec) -> list[str]:
+def violations(traj: Trajectory, instance: Instance, spec: CrateConfig) -> list[str]:
     """Every failed condition, as text; empty when the trajectory is admissible."""
     walls, blocked = shrink(instance.workspace, spec.clearance), inflate(instance.obstacles, spec.clearance)
     out = []
@@ -81,7 +81,7 @@ def violations(traj: Trajectory, instance: Instance, spec: CrateSpec) -> list[st
     return out
 
 
-def _reach(traj: Trajectory, instance: Instance, spec: CrateSpec) -> list[str]:
+def _reach(traj: Trajectory, instance: Instance, spec: CrateConfig) -> list[str]:
     """Condition 3 at the samples: τ_1 < ... < τ_ξ = T, and the sample at τ_k lies in G_k."""
     ticks = np.rint(np.asarray(traj.target_times) * spec.rate_hz).astype(int)
     if len(ticks) != len(instance.targets) or (np.diff(ticks) <= 0).any() or ticks[-1] != len(traj.time) - 1:
@@ -90,7 +90,7 @@ def _reach(traj: Trajectory, instance: Instance, spec: CrateSpec) -> list[str]:
     return [] if all(hits) else [f"3) misses target {hits.index(False)} at its arrival time"]
 
 
-def check(traj: Trajectory, instance: Instance, spec: CrateSpec) -> None:
+def check(traj: Trajectory, instance: Instance, spec: CrateConfig) -> None:
     """Raise :class:`AdmissibilityError` naming the trajectory and every failed condition."""
     failed = violations(traj, instance, spec)
     if failed:

@@ -1,4 +1,4 @@
-"""CRATE over many instances: specs from params sections, one fan-out task per (warehouse, task)."""
+"""CRATE over many instances: one fan-out task per (warehouse, task), every trajectory certified."""
 
 from __future__ import annotations
 
@@ -9,26 +9,11 @@ import numpy as np
 
 from lvla.crate.admissible import check
 from lvla.crate.model import Instance, Trajectory
-from lvla.crate.plan import CrateSpec, plan_instance
-from lvla.crate.qp import QPSettings
+from lvla.crate.plan import CrateConfig, plan_instance
 from lvla.crate.quiet import native_stdout_silenced
 from lvla.parallel import fan_out
 
 COUNT_KEYS = ("routes_found", "corridors_discarded", "qp_draws", "qp_infeasible", "qp_inaccurate", "trajectories_kept")
-
-
-def crate_spec(section: Any, rate_hz: float) -> CrateSpec:
-    """The :class:`CrateSpec` of a ``crate`` params section (:class:`lvla.config.CrateConfig`)."""
-    c = section
-    qp = QPSettings(c.degree, c.attractor_weight, c.v_max, c.a_max, c.solver.eps, c.solver.eps_retry,
-                    c.solver.max_iter, c.solver.box_margin, c.solver.limit_margin)  # fmt: skip
-    return CrateSpec(
-        margin=c.margin, clearance=c.clearance, grid_step=c.grid_step, connect_radius=c.connect_radius,
-        n_routes=c.n_routes, route_penalty=c.route_penalty, growth_step=c.growth_step,
-        max_box_extent=c.max_box_extent, timings_per_route=c.timings_per_route, draws_per_timing=c.draws_per_timing,
-        sigma=c.sigma, duration_range=tuple(c.duration_range), t_max=c.t_max, dirichlet_kappa=c.dirichlet_kappa,
-        rate_hz=rate_hz, max_trajectories=c.max_trajectories_per_task, qp=qp,
-    )  # fmt: skip
 
 
 def instance_for(warehouse: Any, task: Any) -> Instance:
@@ -40,7 +25,7 @@ def instance_for(warehouse: Any, task: Any) -> Instance:
     )  # fmt: skip
 
 
-def plan_and_check(item: tuple[Instance, CrateSpec, int]) -> tuple[list[Trajectory], dict[str, int]]:
+def plan_and_check(item: tuple[Instance, CrateConfig, int]) -> tuple[list[Trajectory], dict[str, int]]:
     """One fan-out task: plan an instance and certify every trajectory (raises AdmissibilityError)."""
     instance, spec, seed = item
     with native_stdout_silenced():
@@ -51,7 +36,7 @@ def plan_and_check(item: tuple[Instance, CrateSpec, int]) -> tuple[list[Trajecto
 
 
 def generate(
-    instances: Sequence[Instance], spec: CrateSpec, seed: int, **fan_out_options: Any
+    instances: Sequence[Instance], spec: CrateConfig, seed: int, **fan_out_options: Any
 ) -> tuple[list[Trajectory], list[dict[str, Any]]]:
     """All instances' trajectories (instance order, then draw order) and one counts row per instance."""
     results = fan_out(plan_and_check, [(inst, spec, seed) for inst in instances], desc="crate", **fan_out_options)

@@ -10,40 +10,49 @@ once ``max_trajectories`` trajectories are kept, so the kept set spreads over ev
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
 from lvla.crate.bezier import evaluate
 from lvla.crate.corridor import Corridor, CorridorError, build_corridor
 from lvla.crate.model import Instance, Trajectory
-from lvla.crate.qp import CorridorQP, QPSettings
+from lvla.crate.qp import CorridorQP, QPConfig
 from lvla.crate.roadmap import alternative_routes, build_roadmap
 from lvla.crate.timing import allocate, duration_weights
 from lvla.seeds import derive_seed
 
 
 @dataclass(frozen=True)
-class CrateSpec:
-    """The frozen CRATE configuration (Appendix "Dataset" for the paper's values)."""
+class CrateConfig:
+    """The frozen CRATE configuration (Appendix "Dataset"; the paper's values are in profiles/paper.yaml)."""
 
-    margin: float = 0.32  # m: roadmap clearance, > clearance so a corridor always fits
-    clearance: float = 0.27  # δ: corridor boxes keep this from obstacles and walls
-    grid_step: float = 0.4
-    connect_radius: float = 0.7  # r_c
-    n_routes: int = 5  # n_r
-    route_penalty: float = 20.0  # β
-    growth_step: float = 0.25
-    max_box_extent: float = 4.0
-    timings_per_route: int = 5
-    draws_per_timing: int = 6
-    sigma: float = 0.1  # σ
-    duration_range: tuple[float, float] = (7.0, 15.0)  # [T_lo, T_hi], s
-    t_max: float = 30.0
-    dirichlet_kappa: float | None = None  # κ; None: w_q = ℓ_q
-    rate_hz: float = 10.0
-    max_trajectories: int = 50
-    qp: QPSettings = field(default_factory=QPSettings)
+    margin: float  # m: roadmap clearance, > clearance so a corridor always fits
+    clearance: float  # δ: corridor boxes keep this from obstacles and walls
+    grid_step: float
+    connect_radius: float  # r_c
+    n_routes: int  # n_r
+    route_penalty: float  # β
+    growth_step: float
+    max_box_extent: float
+    timings_per_route: int
+    draws_per_timing: int
+    sigma: float  # σ
+    duration_range: tuple[float, float]  # [T_lo, T_hi], s
+    t_max: float
+    dirichlet_kappa: float | None  # κ; None: w_q = ℓ_q
+    rate_hz: float
+    max_trajectories: int
+    qp: QPConfig
+
+    @classmethod
+    def from_params(cls, crate: Any, rate_hz: float) -> CrateConfig:
+        """From the ``crate`` params section and the sample rate (``max_trajectories_per_task`` per instance)."""
+        names = [f.name for f in fields(cls) if f.name not in ("rate_hz", "max_trajectories", "qp", "duration_range")]
+        return cls(**{n: getattr(crate, n) for n in names}, duration_range=tuple(crate.duration_range),
+                   rate_hz=rate_hz, max_trajectories=crate.max_trajectories_per_task,
+                   qp=QPConfig.from_params(crate))  # fmt: skip
 
 
 def inner_box(target: np.ndarray) -> np.ndarray:
@@ -65,7 +74,7 @@ def _attractors(boxes: np.ndarray, sigma: float, rng: np.random.Generator) -> np
     return np.clip(centre + sigma * half * rng.standard_normal(centre.shape), boxes[:, 0], boxes[:, 1])
 
 
-def _corridors(instance: Instance, spec: CrateSpec, counts: Counter) -> list[Corridor]:
+def _corridors(instance: Instance, spec: CrateConfig, counts: Counter) -> list[Corridor]:
     waypoints = np.concatenate([instance.start.mean(axis=0)[None], instance.targets.mean(axis=1)])
     roadmap = build_roadmap(
         instance.workspace, instance.obstacles, waypoints, spec.margin, spec.grid_step, spec.connect_radius
@@ -91,7 +100,7 @@ def _corridors(instance: Instance, spec: CrateSpec, counts: Counter) -> list[Cor
     return corridors
 
 
-def plan_instance(instance: Instance, spec: CrateSpec, seed: int) -> tuple[list[Trajectory], dict[str, int]]:
+def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[list[Trajectory], dict[str, int]]:
     """Up to ``spec.max_trajectories`` admissible trajectories and the per-step counts."""
     counts: Counter = Counter(routes_found=0, corridors_discarded=0, qp_draws=0, qp_infeasible=0, qp_inaccurate=0)
     corridors = _corridors(instance, spec, counts)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import comb
+from typing import Any
 
 import numpy as np
 import osqp
@@ -36,18 +37,25 @@ from lvla.crate.bezier import midpoint_weights, snap_matrix
 
 
 @dataclass(frozen=True)
-class QPSettings:
+class QPConfig:
     """Dynamics limits, objective weight and solver tolerances."""
 
-    degree: int = 5
-    attractor_weight: float = 8.0  # λ
-    v_max: float = 5.0  # m/s, per axis
-    a_max: float = 10.0  # m/s², per axis
-    eps: float = 3e-3  # OSQP eps_abs = eps_rel of the first, fast attempt (polishing makes it exact)
-    eps_retry: float = 1e-5  # a draw whose fast solution misses the margin is solved again this tightly
-    max_iter: int = 4000
-    box_margin: float = 5e-3  # m: boxes are shrunk by this for the solve
-    limit_margin: float = 1e-3  # relative: v_max and a_max are scaled by 1 - this for the solve
+    degree: int
+    attractor_weight: float  # λ
+    v_max: float  # m/s, per axis
+    a_max: float  # m/s², per axis
+    eps: float  # OSQP eps_abs = eps_rel of the first, fast attempt (polishing makes it exact)
+    eps_retry: float  # a draw whose fast solution misses the margin is solved again this tightly
+    max_iter: int
+    box_margin: float  # m: boxes are shrunk by this for the solve
+    limit_margin: float  # relative: v_max and a_max are scaled by 1 - this for the solve
+
+    @classmethod
+    def from_params(cls, crate: Any) -> QPConfig:
+        """From the ``crate`` params section: its limits and weight, and the tolerances of ``crate.solver``."""
+        s = crate.solver
+        return cls(crate.degree, crate.attractor_weight, crate.v_max, crate.a_max, s.eps, s.eps_retry, s.max_iter,
+                   s.box_margin, s.limit_margin)  # fmt: skip
 
 
 def _diff_row(d: int, order: int, at_end: bool) -> np.ndarray:
@@ -91,7 +99,7 @@ class CorridorQP:
     """One OSQP problem for a corridor and a timing, reused for every axis and draw."""
 
     def __init__(
-        self, boxes: np.ndarray, reach: dict[int, np.ndarray], durations: np.ndarray, settings: QPSettings
+        self, boxes: np.ndarray, reach: dict[int, np.ndarray], durations: np.ndarray, settings: QPConfig
     ) -> None:
         """``boxes`` (M, 2, 3); ``reach``: box index -> inner target box (2, 3) its end point must lie in."""
         self.s, d, m = settings, settings.degree, len(boxes)

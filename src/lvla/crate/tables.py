@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import pandas as pd
 import pyarrow as pa
 
 from lvla.crate.model import Trajectory
@@ -110,3 +111,10 @@ def trajectories_from_table(table: pa.Table) -> list[Trajectory]:
             )  # fmt: skip
         )
     return out
+
+
+def starts_frame(table: pa.Table) -> pd.DataFrame:
+    """traj_id, env_id, task_id, n_samples and the start position (sx, sy, sz) of every trajectory."""
+    frame = table.select(["traj_id", "env_id", "task_id", "n_samples"]).to_pandas()
+    first = np.stack([p[0] for p in column_arrays(table, "position")]) if table.num_rows else np.zeros((0, 3))
+    return frame.assign(sx=first[:, 0], sy=first[:, 1], sz=first[:, 2])

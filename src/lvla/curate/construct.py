@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -23,16 +24,26 @@ class CurateError(ParamsError):
 
 
 @dataclass(frozen=True)
-class CurateSpec:
-    start_cells: tuple[int, int, int] = (2, 2, 1)
-    min_group_size: int = 2
-    selection: SelectionRule = field(default_factory=SelectionRule)
-    pairs: PairRule = field(default_factory=PairRule)
-    window_stride: int = 10
-    pretrain_pairs: int = 20000
-    validation_fraction: float = 0.1
-    unseen_parameter_pairs: int = 2000
-    entries: EntryCounts = field(default_factory=lambda: EntryCounts(12, 20, 12, 5, 0.9))
+class CurateConfig:
+    """Everything the curate stage's rules read."""
+
+    start_cells: tuple[int, int, int]  # the neighbourhood rule's grid over S
+    min_group_size: int
+    selection: SelectionRule  # F
+    pairs: PairRule  # G
+    window_stride: int  # action-window starts W_i
+    pretrain_pairs: int  # |S_pre|
+    validation_fraction: float
+    unseen_parameter_pairs: int
+    entries: EntryCounts
+
+    @classmethod
+    def from_params(cls, curate: Any) -> CurateConfig:
+        """From the ``curate`` params section."""
+        p = curate.pretrain
+        return cls(tuple(curate.start_cells), curate.min_group_size, SelectionRule.from_params(curate),
+                   PairRule.from_params(curate), curate.window_stride, p.pairs, p.validation_fraction,
+                   p.unseen_parameter_pairs, EntryCounts.from_params(curate.entries))  # fmt: skip
 
 
 @dataclass
@@ -56,7 +67,7 @@ def curate(
     start_regions: dict[int, np.ndarray],
     robustness: pd.DataFrame,
     bank: pd.DataFrame,
-    spec: CurateSpec,
+    spec: CurateConfig,
     seed: int,
 ) -> Curated:
     """All curate outputs. ``rollouts``: traj_id, env_id, task_id, n_samples, sx, sy, sz (the start)."""
@@ -100,7 +111,8 @@ def _with_ids(pairs: pd.DataFrame) -> pd.DataFrame:
     return pairs.assign(pair_id=np.arange(len(pairs), dtype=np.int32))
 
 
-def _entries(robustness, rollouts, bank, groups, start_regions, spec, seed) -> pd.DataFrame:  # noqa: ANN001
+def _entries(robustness: pd.DataFrame, rollouts: pd.DataFrame, bank: pd.DataFrame, groups: pd.DataFrame,
+             start_regions: dict[int, np.ndarray], spec: CurateConfig, seed: int) -> pd.DataFrame:  # fmt: skip
     counts = spec.entries
     feasible = usable(task_feasibility(robustness, rollouts), counts.max_sat_fraction)
     try:
@@ -111,7 +123,8 @@ def _entries(robustness, rollouts, bank, groups, start_regions, spec, seed) -> p
     return entries.assign(entry_id=np.arange(len(entries), dtype=np.int32), initial_states=states, seed=seeds)
 
 
-def _stats(groups: pd.DataFrame, d_plus: pd.DataFrame, pairs: pd.DataFrame, bank: pd.DataFrame, entries) -> dict:  # noqa: ANN001
+def _stats(groups: pd.DataFrame, d_plus: pd.DataFrame, pairs: pd.DataFrame, bank: pd.DataFrame,
+           entries: pd.DataFrame) -> dict:  # fmt: skip
     structures = bank.set_index("formula_id").loc[groups["formula_id"].unique(), "structure_id"].nunique()
     ours = {
         "formula_groups": len(groups),

@@ -14,7 +14,8 @@ drawn uniformly from the environment's start region S with the entry's own seed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -25,11 +26,18 @@ from lvla.seeds import derive_seed, rng_for
 
 @dataclass(frozen=True)
 class EntryCounts:
+    """Evaluation entries per split, initial states per entry, and the triviality bound."""
+
     seen: int
     unseen_parameter: int
     unseen_structure: int
     initial_states: int
     max_sat_fraction: float
+
+    @classmethod
+    def from_params(cls, entries: Any) -> EntryCounts:
+        """From the ``curate.entries`` params section."""
+        return cls(**{f.name: getattr(entries, f.name) for f in fields(cls)})
 
 
 class EntryError(ParamsError):

@@ -21,7 +21,8 @@ its ``max_pairs_per_positive`` nearest admissible p⁻ (ties broken by trajector
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -33,21 +34,32 @@ from lvla.seeds import rng_for
 class SelectionRule:
     """F and the margins ε⁺, ε⁻ that define C⁺_φ and C⁻_φ."""
 
-    eps_sat: float = 0.05
-    eps_viol: float = 0.05
-    min_satisfying: int = 1
-    min_violating: int = 1
-    sat_fraction: tuple[float, float] = (0.1, 0.9)
-    max_ambiguous_fraction: float = 0.5
-    max_formulas_per_group: int = 6
+    eps_sat: float  # ε⁺
+    eps_viol: float  # ε⁻
+    min_satisfying: int
+    min_violating: int
+    sat_fraction: tuple[float, float]
+    max_ambiguous_fraction: float
+    max_formulas_per_group: int
+
+    @classmethod
+    def from_params(cls, curate: Any) -> SelectionRule:
+        """From the ``curate`` params section."""
+        return cls(**{f.name: getattr(curate, f.name) for f in fields(cls) if f.name != "sat_fraction"},
+                   sat_fraction=tuple(curate.sat_fraction))  # fmt: skip
 
 
 @dataclass(frozen=True)
 class PairRule:
     """G."""
 
-    max_start_distance: float = 0.3
-    max_pairs_per_positive: int = 2
+    max_start_distance: float  # m between the initial states of a pair
+    max_pairs_per_positive: int
+
+    @classmethod
+    def from_params(cls, curate: Any) -> PairRule:
+        """From the ``curate`` params section."""
+        return cls(curate.max_start_distance, curate.max_pairs_per_positive)
 
 
 def label(q0: pd.DataFrame, rule: SelectionRule) -> pd.DataFrame:

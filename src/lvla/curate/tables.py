@@ -1,9 +1,7 @@
-"""Arrow schemas of the curate outputs and their conversion from the DataFrames of :func:`lvla.curate.curate`."""
+"""Arrow schemas of the curate outputs (written from the DataFrames of :func:`lvla.curate.construct.curate`)."""
 
 from __future__ import annotations
 
-import numpy as np
-import pandas as pd
 import pyarrow as pa
 
 
@@ -33,18 +31,3 @@ ENTRIES_SCHEMA = pa.schema(
      _f("formula_id", pa.int32()), _f("seed", pa.uint64()),
      _f("initial_states", pa.list_(pa.list_(pa.float64(), 3)))]
 )  # fmt: skip
-
-
-def to_table(frame: pd.DataFrame, schema: pa.Schema) -> pa.Table:
-    """``frame``'s schema columns as an Arrow table of exactly ``schema``."""
-    columns = {}
-    for field in schema:
-        values = frame[field.name]
-        if pa.types.is_list(field.type) and pa.types.is_fixed_size_list(field.type.value_type):
-            values = [np.asarray(v, dtype=np.float64).tolist() for v in values]
-        elif pa.types.is_list(field.type):
-            values = [np.asarray(v).tolist() for v in values]
-        else:
-            values = values.to_numpy()
-        columns[field.name] = pa.array(values, type=field.type)
-    return pa.table(columns, schema=schema)

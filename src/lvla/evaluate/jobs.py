@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from lvla.evaluate.rollout import Entry, EvalSettings, rollout_warehouse
+from lvla.evaluate.rollout import Entry, EvalConfig, rollout_warehouse
 
 
 @dataclass(frozen=True)
@@ -15,7 +15,7 @@ class WarehouseJob:
     stage: str  # the stage that wrote the checkpoint, named by a load error
     xml: str
     entries: tuple[Entry, ...]
-    settings: EvalSettings
+    settings: EvalConfig
     signals: tuple[str, ...]
 
 

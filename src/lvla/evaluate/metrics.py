@@ -15,6 +15,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from lvla.seeds import derive_seed
+
 RATES = ("stl_sat", "nl_task", "collision", "safe")
 
 
@@ -29,7 +31,7 @@ def ordered_visits(positions: np.ndarray, targets: np.ndarray) -> bool:
     return True
 
 
-def bootstrap_ci(values: Sequence[float], seed: int, resamples: int = 2000, level: float = 0.95) -> tuple[float, float]:
+def bootstrap_ci(values: Sequence[float], seed: int, resamples: int, level: float) -> tuple[float, float]:
     """Percentile bootstrap interval of the mean."""
     values = np.asarray(values, dtype=float)
     if len(values) == 0:
@@ -40,7 +42,12 @@ def bootstrap_ci(values: Sequence[float], seed: int, resamples: int = 2000, leve
     return float(np.percentile(means, tail)), float(np.percentile(means, 100 - tail))
 
 
-def summarize(rollouts: pd.DataFrame, seed: int, resamples: int = 2000, level: float = 0.95) -> dict[str, dict]:
+def summary_seed(seed: int) -> int:
+    """The bootstrap seed of every method's summary: one per global seed, so methods share their resamples."""
+    return derive_seed(seed, "eval", "bootstrap") % 2**32
+
+
+def summarize(rollouts: pd.DataFrame, seed: int, resamples: int, level: float) -> dict[str, dict]:
     """Per split: rates in percent with bootstrap CIs at ``level``, ρ mean ± std and ρ_min, and the count."""
     out = {}
     for split, rows in rollouts.groupby("split", sort=True):
@@ -55,9 +62,7 @@ def summarize(rollouts: pd.DataFrame, seed: int, resamples: int = 2000, level: f
     return out
 
 
-def paired_difference(
-    a: pd.DataFrame, b: pd.DataFrame, seed: int, column: str = "stl_sat", resamples: int = 2000, level: float = 0.95
-) -> dict:
+def paired_difference(a: pd.DataFrame, b: pd.DataFrame, seed: int, column: str, resamples: int, level: float) -> dict:
     """Mean of a − b over the same (entry, initial state) rollouts, in points, with a bootstrap CI."""
     keys = ["entry_id", "start"]
     joined = a[[*keys, column]].merge(b[[*keys, column]], on=keys, suffixes=("_a", "_b"))

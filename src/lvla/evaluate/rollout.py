@@ -11,7 +11,8 @@ in batched matrix products).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import torch
@@ -19,16 +20,25 @@ import torch
 from lvla.evaluate.metrics import ordered_visits
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
-from lvla.sim.simulator import BatchSimulator, SimSettings
+from lvla.sim.simulator import BatchSimulator, SimConfig
 from lvla.stl.robustness import robustness
 
 
 @dataclass(frozen=True)
-class EvalSettings:
-    episode_steps: int = 300  # H: the rollout is s_0 .. s_H
-    actions_per_query: int = 40
-    resolution: int = 64
-    sim: SimSettings = field(default_factory=SimSettings)
+class EvalConfig:
+    """How one closed-loop rollout runs: H steps, the actions executed per query, the cameras, the simulator."""
+
+    episode_steps: int  # H: the rollout is s_0 .. s_H
+    actions_per_query: int
+    resolution: int  # camera frames (px)
+    sim: SimConfig
+
+    @classmethod
+    def from_params(cls, params: Any) -> EvalConfig:
+        """Episodes of ``monitor.episode_steps`` samples (the monitor's episodes), the ``sim`` simulator at
+        ``rate_hz``, frames at ``render.resolution`` (what the policy was trained on)."""
+        return cls(params.monitor.episode_steps - 1, params.eval.actions_per_query, params.render.resolution,
+                   SimConfig.from_params(params.sim, params.rate_hz))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -52,7 +62,7 @@ def _states(sim: BatchSimulator, rate_hz: float) -> np.ndarray:
     return np.concatenate([sim.states, velocity], axis=1)
 
 
-def rollout_warehouse(policy: Policy, processor: Processor, xml: str, entries: list[Entry], s: EvalSettings,
+def rollout_warehouse(policy: Policy, processor: Processor, xml: str, entries: list[Entry], s: EvalConfig,
                       signals: tuple[str, ...] = ("x", "y", "z")) -> list[dict]:  # fmt: skip
     """One record per rollout: ids, ρ, STL satisfied, NL task success, collision, safe, trajectory."""
     flat = [(e, i) for e in entries for i in range(len(e.starts))]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -24,3 +25,8 @@ def rollouts_table(records: Sequence[dict]) -> pa.Table:
     columns = {f.name: frame[f.name].tolist() for f in ROLLOUTS_SCHEMA if f.name != "trajectory"}
     columns["trajectory"] = [np.asarray(t).tolist() for t in frame["trajectory"]]
     return pa.table(columns, schema=ROLLOUTS_SCHEMA)
+
+
+def rollouts_path(folder: Path, method: str) -> Path:
+    """Where stage ``eval@<method>`` writes its rollouts under the eval folder (dvc.yaml's outs, checked by a test)."""
+    return Path(folder) / method / "rollouts.parquet"

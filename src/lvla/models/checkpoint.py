@@ -12,15 +12,11 @@ from pathlib import Path
 from typing import Any
 
 from lvla.artifacts import load_checkpoint, save_checkpoint
-from lvla.errors import ArtifactError
+from lvla.errors import CheckpointMismatch
 from lvla.mappings import flatten
 from lvla.models.policy import SPEC_MODULES, Policy, PolicyConfig
 from lvla.models.processor import Normalizer
 from lvla.models.stl_encoder import EncoderConfig
-
-
-class CheckpointMismatch(ArtifactError, ValueError):
-    """The checkpoint was made for another model configuration; the message names every differing key."""
 
 
 def config_differences(found: dict[str, Any], expected: dict[str, Any]) -> list[str]:

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict
+from dataclasses import asdict, fields
 from pathlib import Path
 
 from lvla.artifacts import load_checkpoint, save_checkpoint
+from lvla.errors import CheckpointMismatch
 from lvla.models.stl_encoder import EncoderConfig, STLEncoder
 
 STAGE = "pretrain_encoder"  # the stage that writes it, named by a load error
@@ -26,24 +27,25 @@ def load_encoder(
     """Rebuild the encoder of a :func:`save_encoder` checkpoint (loaded with weights_only=True).
 
     With ``expected_cfg`` (the current params) or ``expected_signals``, a checkpoint written with
-    other values raises a ValueError naming each differing key.
+    other values raises :class:`CheckpointMismatch` naming each differing key.
     """
     state = load_checkpoint(path, STAGE)
     saved = dict(state["config"])
-    fields = set(asdict(EncoderConfig()))
-    if set(saved) != fields:
-        raise ValueError(f"{path}: checkpoint config keys {sorted(saved)} are not EncoderConfig's {sorted(fields)}")
+    names = {f.name for f in fields(EncoderConfig)}
+    if set(saved) != names:
+        raise CheckpointMismatch(f"{path}: checkpoint config keys {sorted(saved)} are not EncoderConfig's "
+                                 f"{sorted(names)}; rerun `dvc repro {STAGE}`")  # fmt: skip
     if expected_cfg is not None:
         wanted = asdict(expected_cfg)
-        diff = [f"{k} (checkpoint {saved[k]}, params {wanted[k]})" for k in sorted(fields) if saved[k] != wanted[k]]
+        diff = [f"{k} (checkpoint {saved[k]}, params {wanted[k]})" for k in sorted(names) if saved[k] != wanted[k]]
         if diff:
-            raise ValueError(
-                f"checkpoint config differs from the params in: {', '.join(diff)}; {path} was written with other "
-                f"encoder params: rerun `dvc repro {STAGE}`"
+            raise CheckpointMismatch(
+                f"{path}: checkpoint config differs from the params in: {', '.join(diff)}; it was written with "
+                f"other encoder params: rerun `dvc repro {STAGE}`"
             )
     if expected_signals is not None and list(expected_signals) != list(state["signals"]):
-        raise ValueError(
-            f"checkpoint signals differ from the params: checkpoint {list(state['signals'])}, "
+        raise CheckpointMismatch(
+            f"{path}: checkpoint signals differ from the params: checkpoint {list(state['signals'])}, "
             f"params {list(expected_signals)}; rerun `dvc repro {STAGE}`"
         )
     encoder = STLEncoder(EncoderConfig(**saved))

@@ -4,8 +4,10 @@ Prefix (bidirectional): patch tokens of the egocentric and room-view frames, ins
 (with the formula's text appended in the ``text`` variant), a state token when ``use_state``,
 then the N_spec specification tokens Z_φ = reshape(W_p E_STL(φ) + b_p) in the ``graph`` variant
 at the ``prefix`` location. The action expert (separate weights, adaRMS time conditioning)
-denoises a K-step chunk of absolute positions, attending to the prefix, which never attends to
-it; at the ``action_expert`` location the spec tokens join the expert's tokens instead.
+denoises a K-step chunk of actions, attending to the prefix, which never attends to it; at the
+``action_expert`` location the spec tokens join the expert's tokens instead. The chunk it models is
+normalised offsets a_k − p_τ from the drone's position at the query (:mod:`lvla.models.processor`);
+the executed actions are the absolute positions those offsets decode to.
 
 Inputs and outputs are normalised (see :mod:`lvla.models.processor`, which lives beside the
 model); actions are (B, K, 3). Contract as LeRobot / openpi:
@@ -15,7 +17,7 @@ model); actions are (B, K, 3). Contract as LeRobot / openpi:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, fields
 from typing import Any
 
 import torch
@@ -33,29 +35,36 @@ SPEC_MODULES = ("stl_encoder", "spec_projection")  # the STL pathway: fresh when
 
 @dataclass(frozen=True)
 class PolicyConfig:
-    """Every size and variant switch of the policy (params section ``policy``)."""
+    """Every size and variant switch of the policy (params section ``policy``, built by :meth:`from_params`)."""
 
-    resolution: int = 64  # camera frames (px)
-    width: int = 128  # prefix transformer width
-    expert_width: int = 128  # action expert width
-    layers: int = 3  # joint layers (prefix and expert have the same depth, as in π0)
-    heads: int = 4
-    head_dim: int = 32
-    mlp_ratio: int = 4
-    chunk: int = 40  # K: actions per query (the paper executes 40 at 10 Hz)
-    inference_steps: int = 10  # Euler steps from t = 1 to 0
-    use_state: bool = True  # a state token in the prefix
-    spec_input: str = "graph"  # graph | text | none (STL-blind)
-    spec_location: str = "prefix"  # prefix | action_expert
-    n_spec: int = 4  # N_spec specification tokens
-    max_instruction_tokens: int = 32
-    max_formula_tokens: int = 160  # extra text tokens in the text variant
-    vocab_size: int = 128
-    lora_prefix_rank: int = 0  # 0: full fine-tuning of the prefix transformer
-    lora_prefix_alpha: float = 16.0
-    lora_expert_rank: int = 0  # 0: full fine-tuning of the action expert
-    lora_expert_alpha: float = 32.0
-    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+    resolution: int  # camera frames (px)
+    width: int  # prefix transformer width
+    expert_width: int  # action expert width
+    layers: int  # joint layers (prefix and expert have the same depth, as in π0)
+    heads: int
+    head_dim: int
+    mlp_ratio: int
+    chunk: int  # K: actions per query (the paper executes 40 at 10 Hz)
+    inference_steps: int  # Euler steps from t = 1 to 0
+    use_state: bool  # a state token in the prefix
+    spec_input: str  # graph | text | none (STL-blind)
+    spec_location: str  # prefix | action_expert
+    n_spec: int  # N_spec specification tokens
+    max_instruction_tokens: int
+    max_formula_tokens: int  # extra text tokens in the text variant
+    lora_prefix_rank: int  # 0: full fine-tuning of the prefix transformer
+    lora_prefix_alpha: float
+    lora_expert_rank: int  # 0: full fine-tuning of the action expert
+    lora_expert_alpha: float
+    encoder: EncoderConfig
+    vocab_size: int = 128  # token embedding rows: an architecture constant the tokenizer must fit (not a param)
+
+    @classmethod
+    def from_params(cls, policy: Any, architecture: Any, resolution: int, n_signals: int) -> PolicyConfig:
+        """From the ``policy`` and ``encoder.architecture`` sections, ``render.resolution`` and len(``stl.signals``)."""
+        names = [f.name for f in fields(cls) if f.name not in ("resolution", "encoder", "vocab_size")]
+        return cls(resolution=resolution, encoder=EncoderConfig.from_params(architecture, n_signals),
+                   **{n: getattr(policy, n) for n in names})  # fmt: skip
 
     def __post_init__(self) -> None:
         if self.spec_input not in ("graph", "text", "none"):
@@ -175,11 +184,3 @@ def set_trainable(policy: Policy) -> int:
 
 def parameter_count(policy: Policy) -> int:
     return sum(p.numel() for p in policy.parameters())
-
-
-def policy_config(policy: Any, encoder: Any, resolution: int, n_signals: int, **overrides: Any) -> PolicyConfig:
-    """A :class:`PolicyConfig` from the ``policy`` and ``encoder`` params sections (duck-typed), with overrides."""
-    fields = policy.model_dump() if hasattr(policy, "model_dump") else dict(policy)
-    enc = EncoderConfig(n_signals=n_signals, width=encoder.width, layers=encoder.layers, out_dim=encoder.out_dim,
-                        time_scale=encoder.time_scale, threshold_scale=encoder.threshold_scale)  # fmt: skip
-    return PolicyConfig(resolution=resolution, encoder=enc, **{**fields, **overrides})

@@ -3,9 +3,8 @@
 Actions are absolute positions (m), the paper's; states are (x, y, z, yaw, vx, vy, vz). The policy
 models a chunk as offsets from the position p_τ at the query, a_k − p_τ (openpi's delta-action
 transform), standardised per chunk index k and axis: what the network must resolve is a few
-decimetres of motion, not a position anywhere in a 10 m room. Modelled as absolute positions
-standardised by room-scale statistics, the first action of a trained base policy missed by 0.43 m
-on its own training frames, worse than holding still (0.10 m), and closed-loop task success was 1 %.
+decimetres of motion, not a position anywhere in a 10 m room (absolute positions standardised by
+room-scale statistics left the first action less precise than holding still; docs/architecture.md).
 States are standardised per dimension. All statistics come from the training demonstrations and
 are stored in every checkpoint, so a policy always sees data scaled as it was trained.
 """
@@ -14,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import torch
@@ -22,33 +22,54 @@ from lvla.models.policy import PolicyConfig
 from lvla.models.tokenizer import Tokenizer
 from lvla.stl.graph import to_data
 
-
-def _tensor(values: Sequence, like: torch.Tensor | None = None) -> torch.Tensor:
-    out = torch.tensor(values, dtype=torch.float32)
-    return out if like is None else out.to(like.device)
+if TYPE_CHECKING:
+    from torch_geometric.data import Batch
 
 
-@dataclass(frozen=True)
+def _tensor(values: np.ndarray, like: torch.Tensor) -> torch.Tensor:
+    """A float32 copy on ``like``'s device (a copy: the statistics are read-only arrays)."""
+    return torch.tensor(values, dtype=torch.float32, device=like.device)
+
+
+@dataclass(frozen=True, eq=False)
 class Normalizer:
-    """Mean and std of the action offsets, (K, 3) or (3,) broadcast over k, and of the states (7,)."""
+    """Mean and std of the action offsets a_k − p_τ, (K, 3) per chunk index (or (3,) broadcast over k), and of
+    the states (7,); float64 arrays, stored in every checkpoint as lists (:meth:`to_dict` / :meth:`from_dict`)."""
 
-    action_mean: tuple
-    action_std: tuple
-    state_mean: tuple[float, ...]
-    state_std: tuple[float, ...]
+    action_mean: np.ndarray
+    action_std: np.ndarray
+    state_mean: np.ndarray
+    state_std: np.ndarray
+
+    FIELDS: ClassVar[tuple[str, ...]] = ("action_mean", "action_std", "state_mean", "state_std")
+    STD_FLOOR: ClassVar[float] = 1e-3  # a constant dimension would divide by zero
+
+    def __post_init__(self) -> None:
+        for name in self.FIELDS:
+            array = np.array(getattr(self, name), dtype=np.float64)
+            array.flags.writeable = False
+            object.__setattr__(self, name, array)
 
     @classmethod
     def fit(cls, offsets: np.ndarray, states: np.ndarray) -> Normalizer:
-        """From chunk offsets a_k − p_τ (N, K, 3) and states (N, 7); a std floor keeps constants finite."""
+        """From chunk offsets a_k − p_τ (N, K, 3) and states (N, 7)."""
+        offsets, states = np.asarray(offsets, dtype=float), np.asarray(states, dtype=float)
+        return cls(offsets.mean(axis=0), np.maximum(offsets.std(axis=0), cls.STD_FLOOR), states.mean(axis=0),
+                   np.maximum(states.std(axis=0), cls.STD_FLOOR))  # fmt: skip
 
-        def stats(x: np.ndarray) -> tuple[tuple, tuple]:
-            mean, std = x.mean(axis=0), np.maximum(x.std(axis=0), 1e-3)
-            return tuple(map(tuple, mean.tolist())) if mean.ndim > 1 else tuple(mean.tolist()), (
-                tuple(map(tuple, std.tolist())) if std.ndim > 1 else tuple(std.tolist())
-            )
+    def to_dict(self) -> dict[str, list]:
+        return {name: getattr(self, name).tolist() for name in self.FIELDS}
 
-        (am, as_), (sm, ss) = stats(np.asarray(offsets, dtype=float)), stats(np.asarray(states, dtype=float))
-        return cls(am, as_, sm, ss)
+    @classmethod
+    def from_dict(cls, data: dict[str, list]) -> Normalizer:
+        return cls(*(data[name] for name in cls.FIELDS))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Normalizer) and all(
+            np.array_equal(getattr(self, n), getattr(other, n)) for n in self.FIELDS
+        )
+
+    __hash__ = None  # mutable-looking arrays: not hashable
 
     def actions(self, metres: np.ndarray | torch.Tensor, origin: np.ndarray | torch.Tensor) -> torch.Tensor:
         """Chunks (B, K, 3) of absolute positions → normalised offsets from ``origin`` (B, 3)."""
@@ -66,20 +87,8 @@ class Normalizer:
         return self.positions(actions.detach().cpu(), origin).numpy()
 
     def states(self, states: np.ndarray | torch.Tensor) -> torch.Tensor:
-        return (torch.as_tensor(states, dtype=torch.float32) - torch.tensor(self.state_mean)) / torch.tensor(
-            self.state_std
-        )
-
-    def to_dict(self) -> dict[str, list]:
-        return {k: np.asarray(getattr(self, k)).tolist() for k in ("action_mean", "action_std", "state_mean",
-                                                                  "state_std")}  # fmt: skip
-
-    @classmethod
-    def from_dict(cls, data: dict[str, list]) -> Normalizer:
-        def frozen(values: list) -> tuple:
-            return tuple(tuple(v) if isinstance(v, list) else v for v in values)
-
-        return cls(*(frozen(data[k]) for k in ("action_mean", "action_std", "state_mean", "state_std")))
+        states = torch.as_tensor(states, dtype=torch.float32)
+        return (states - _tensor(self.state_mean, states)) / _tensor(self.state_std, states)
 
 
 class Processor:
@@ -92,7 +101,7 @@ class Processor:
             raise ValueError(f"the tokenizer has {len(self.tokenizer)} tokens, more than vocab_size={cfg.vocab_size}")
         self._graphs: dict[str, object] = {}
 
-    def graphs(self, formulas: Sequence[str]):  # noqa: ANN201 (torch_geometric Batch)
+    def graphs(self, formulas: Sequence[str]) -> Batch:
         """The formulas' syntax graphs as one Batch (each formula's graph is built once and cached)."""
         from torch_geometric.data import Batch
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import torch
 from torch import nn
@@ -26,6 +27,9 @@ from torch_geometric.nn import GCNConv, global_mean_pool
 from lvla.stl.graph import OPERATORS, feature_dim, to_batch
 from lvla.stl.syntax import Formula
 
+if TYPE_CHECKING:
+    from torch_geometric.data import Batch
+
 _K = len(OPERATORS)  # column of t_s; t_e follows, then the signal code, the threshold and α
 
 
@@ -33,18 +37,24 @@ _K = len(OPERATORS)  # column of t_s; t_e follows, then the signal code, the thr
 class EncoderConfig:
     """Sizes and feature scales of :class:`STLEncoder` (everything a checkpoint needs to rebuild it)."""
 
-    n_signals: int = 3
+    n_signals: int
     """M, the size of the signal vocabulary (sets the feature width ``feature_dim(M)``)."""
-    width: int = 64
+    width: int
     """Hidden width of the input projection and of every GCN layer."""
-    layers: int = 3
+    layers: int
     """Number of GCNConv message-passing rounds (child → parent)."""
-    out_dim: int = 64
+    out_dim: int
     """Dimension of the formula embedding E_STL(φ)."""
-    time_scale: float = 100.0
+    time_scale: float
     """Temporal bounds t_s, t_e (steps) are divided by this; the -1 sentinel is kept as -1."""
-    threshold_scale: float = 5.0
+    threshold_scale: float
     """Predicate thresholds c (metres) are divided by this."""
+
+    @classmethod
+    def from_params(cls, architecture: Any, n_signals: int) -> EncoderConfig:
+        """From the ``encoder.architecture`` params section and the size of ``stl.signals``."""
+        return cls(n_signals, architecture.width, architecture.layers, architecture.out_dim, architecture.time_scale,
+                   architecture.threshold_scale)  # fmt: skip
 
 
 class STLEncoder(nn.Module):
@@ -55,9 +65,8 @@ class STLEncoder(nn.Module):
     Linear (width → out_dim).
     """
 
-    def __init__(self, cfg: EncoderConfig | None = None) -> None:
+    def __init__(self, cfg: EncoderConfig) -> None:
         super().__init__()
-        cfg = cfg if cfg is not None else EncoderConfig()
         if cfg.n_signals < 1 or cfg.width < 1 or cfg.layers < 1 or cfg.out_dim < 1:
             raise ValueError(f"encoder sizes must be positive, got {cfg}")
         if cfg.time_scale <= 0 or cfg.threshold_scale <= 0:
@@ -90,7 +99,7 @@ class STLEncoder(nn.Module):
             h = self.act(conv(h, edge_index))
         return self.output(global_mean_pool(h, batch, size=num_graphs))
 
-    def forward(self, batch) -> torch.Tensor:  # noqa: ANN001 (a torch_geometric Batch)
+    def forward(self, batch: Batch) -> torch.Tensor:
         """A torch_geometric ``Batch`` (x (V, feature_dim), edge_index (2, E), batch (V,)) → (B, out_dim)."""
         return self.embed(batch.x, batch.edge_index, batch.batch, batch.num_graphs)
 

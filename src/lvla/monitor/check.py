@@ -43,3 +43,15 @@ def rtamt_spot_check(
         same = (ours == ref) | (np.isinf(ours) & (ours == ref))
         worst = max(worst, float(np.max(np.where(same, 0.0, np.abs(ours - ref)))))
     return worst
+
+
+TOLERANCE = 1e-9  # largest allowed |ρ - ρ_rtamt|
+
+
+def require_rtamt_agreement(worst: float, tolerance: float = TOLERANCE) -> None:
+    """Raise :class:`RobustnessMismatch` when the spot check's largest difference exceeds ``tolerance``."""
+    if worst > tolerance:
+        raise RobustnessMismatch(
+            f"monitor: robustness differs from rtamt by {worst:.3g} > {tolerance} on a spot check, so "
+            "lvla.stl.robustness is wrong for some formula; set monitor.backend: rtamt to use the reference"
+        )

@@ -5,23 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from lvla.artifacts import atomic_path  # noqa: E402
-from lvla.report.tables import ABLATION_SPLITS, ABLATIONS, METHOD_NAMES, SPLIT_NAMES, SPLITS  # noqa: E402
-from lvla.report.tasks_figure import _top_view  # noqa: E402
-
-
-def _save(fig: plt.Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return Path(path)
+from lvla.report.plotting import plt, save_png
+from lvla.report.tables import ABLATION_SPLITS, ABLATIONS, METHOD_NAMES, SPLIT_NAMES, SPLITS
+from lvla.report.tasks_figure import top_view
+from lvla.scenes.tables import Scenes
 
 
 def ablation_bars(metrics: Mapping, paper: Mapping, path: Path) -> Path:
@@ -46,7 +36,7 @@ def ablation_bars(metrics: Mapping, paper: Mapping, path: Path) -> Path:
     axes[1, 0].set_ylabel("%")
     axes[0, -1].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def rho_histograms(rollouts: Mapping[str, pd.DataFrame], path: Path, bins: int = 30) -> Path:
@@ -72,23 +62,23 @@ def rho_histograms(rollouts: Mapping[str, pd.DataFrame], path: Path, bins: int =
         ax.set_xlabel("ρ (m)", fontsize=8)
     fig.suptitle("Robustness of closed-loop rollouts (green: satisfied, ρ ≥ 0)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def rollouts_figure(examples: Sequence[dict], path: Path) -> Path:
-    """Per example entry, a top view of its warehouse with base and Logic-VLA rollouts from the same starts.
+    """Per example entry, a top view of its warehouse with two methods' rollouts from the same starts.
 
     ``examples``: dicts with ``warehouse``, ``task``, ``formula``, ``split`` and ``paths``
     ({method: [(trajectory (T, 3), rho)]}).
     """
-    colours = {"base": "tab:red", "logic_vla": "tab:blue"}
+    palette = ("tab:red", "tab:blue", "tab:green", "tab:purple")
     fig, axes = plt.subplots(1, len(examples), figsize=(4.6 * len(examples), 4.6), dpi=120, squeeze=False)
     for ax, ex in zip(axes[0], examples, strict=True):
-        _top_view(ax, ex["warehouse"], ex["task"], [])
-        for method, runs in ex["paths"].items():
+        top_view(ax, ex["warehouse"], ex["task"], [])
+        for (method, runs), colour in zip(ex["paths"].items(), palette, strict=False):
             for k, (trajectory, rho) in enumerate(runs):
                 label = f"{METHOD_NAMES.get(method, method)}" if k == 0 else None
-                ax.plot(trajectory[:, 0], trajectory[:, 1], color=colours.get(method, "k"), lw=1.0,
+                ax.plot(trajectory[:, 0], trajectory[:, 1], color=colour, lw=1.0,
                         ls="-" if rho >= 0 else "--", alpha=0.85, label=label)  # fmt: skip
                 ax.plot(*trajectory[0, :2], "k.", ms=4)
         sat = {m: sum(r >= 0 for _, r in runs) for m, runs in ex["paths"].items()}
@@ -98,4 +88,21 @@ def rollouts_figure(examples: Sequence[dict], path: Path) -> Path:
         ax.legend(fontsize=6, loc="lower right")
     fig.suptitle("Closed-loop rollouts, same entry and initial states (solid: ρ ≥ 0, dashed: violated)", fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
-    return _save(fig, path)
+    return save_png(fig, path)
+
+
+def rollout_examples(entries: pd.DataFrame, rollouts: Mapping[str, pd.DataFrame], scenes: Scenes,
+                     texts: Mapping[int, str], methods: Sequence[str], n: int) -> list[dict]:  # fmt: skip
+    """The ``n`` entries where ``methods[1]`` satisfies most more often than ``methods[0]`` (stable order), as
+    :func:`rollouts_figure` examples."""
+    first, second = (rollouts[m].groupby("entry_id").stl_sat.mean() for m in methods)
+    gain = (second - first).sort_values(ascending=False, kind="stable")
+    rows, out = entries.set_index("entry_id"), []
+    for entry_id in gain.index[:n]:
+        row, runs = rows.loc[entry_id], {}
+        for m in methods:
+            mine = rollouts[m][rollouts[m].entry_id == entry_id]
+            runs[m] = [(np.asarray(t.tolist()), rho) for t, rho in zip(mine.trajectory, mine.rho, strict=True)]
+        out.append({"warehouse": scenes.warehouses[int(row.env_id)], "task": scenes.task(row.env_id, row.task_id),
+                    "formula": texts[int(row.formula_id)], "split": row.split, "paths": runs})  # fmt: skip
+    return out

@@ -10,9 +10,15 @@ The paper's two findings (Table I), checked on every split:
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from lvla.evaluate.metrics import paired_difference
 from lvla.report.tables import MAIN_METHODS, METHOD_NAMES, SPLIT_NAMES, SPLITS
+from lvla.seeds import derive_seed
 
 TASK_TOLERANCE = 5.0  # points of NL task success that still count as "near base"
 MEANINGFUL_TASK = 20.0  # below this base NL task success (%), task-success comparisons say little
@@ -68,3 +74,35 @@ def verdict(metrics: Mapping) -> str:
             f"(within {TASK_TOLERANCE:.0f} points) — {status[lv]}. {lv_text}. (2) *Smooth robust semantics trade "
             f"task success for satisfaction* (STL-SFT → Smooth 1× → Smooth 2×) — {status[sm]}. {sm_text}."
             + caveat)  # fmt: skip
+
+
+def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequence[tuple[str, str]], seed: int,
+                       resamples: int, level: float) -> dict[str, dict]:  # fmt: skip
+    """``a − b`` in STL Sat (points) for each (a, b), overall and per split, on the same (entry, start) rollouts."""
+    out = {}
+    for a_name, b_name in comparisons:
+        a, b = rollouts[a_name], rollouts[b_name]
+        pair_seed = derive_seed(seed, "report", "paired", b_name) % 2**32
+        per = {"all": paired_difference(a, b, pair_seed, "stl_sat", resamples, level)}
+        for split in SPLITS:
+            per[split] = paired_difference(a[a.split == split], b[b.split == split], pair_seed, "stl_sat", resamples,
+                                           level)  # fmt: skip
+        out[f"{a_name}_vs_{b_name}"] = per
+    return out
+
+
+def dataset_counts(entries: pd.DataFrame, bank: pd.DataFrame, trajectories: pa.Table, stats: Mapping) -> dict:
+    """Our values of the paper's dataset_counts keys (``stats``: the curate stage's ``ours`` counts)."""
+    counts = {"trajectories_D": len(trajectories), "environments": len(set(trajectories.column("env_id").to_pylist())),
+              "nl_tasks": len(set(trajectories.column("task_id").to_pylist())),
+              "structural_templates": bank.structure_id.nunique(),
+              "held_out_structures": bank.query("split == 'unseen_structure'").structure_id.nunique(),
+              "formula_groups": stats["formula_groups"], "distinct_formulas_in_groups": stats["distinct_formulas"],
+              "structures_in_groups": stats["structures"], "satisfying_rollouts_D_plus": stats["satisfying_rollouts"],
+              "satisfying_with_counterexample": stats["satisfying_with_counterexample"],
+              "preference_pairs_P": stats["preference_pairs"],
+              "unseen_structure_formulas": entries.query("split == 'unseen_structure'").formula_id.nunique(),
+              "initial_states_per_entry": int(np.median([len(s) for s in entries.initial_states]))}  # fmt: skip
+    for split in SPLITS:
+        counts[f"eval_entries_{split}"] = int((entries.split == split).sum())
+    return counts

@@ -10,20 +10,18 @@ Beside them, a room-view frame of the same warehouse rendered at a readable size
 from __future__ import annotations
 
 import textwrap
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pyarrow as pa
+from matplotlib.patches import Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
-
-from lvla.artifacts import atomic_path  # noqa: E402
+from lvla.report.plotting import plt, save_png
+from lvla.scenes.model import Task, Warehouse
 
 
-def _top_view(ax, warehouse, task, paths: Sequence[np.ndarray]) -> None:  # noqa: ANN001
+def top_view(ax: plt.Axes, warehouse: Warehouse, task: Task, paths: Sequence[np.ndarray]) -> None:
     lo, hi = warehouse.workspace_lo, warehouse.workspace_hi
     ax.add_patch(Rectangle(lo[:2], hi[0] - lo[0], hi[1] - lo[1], fill=False, lw=1.5, ec="0.3"))
     for o in warehouse.obstacles:
@@ -48,7 +46,7 @@ def _top_view(ax, warehouse, task, paths: Sequence[np.ndarray]) -> None:  # noqa
 
 
 def tasks_figure(
-    warehouse,  # noqa: ANN001 (lvla.scenes.Warehouse)
+    warehouse: Warehouse,
     tasks: Sequence,
     paths_by_task: dict[int, list[np.ndarray]],
     room_frame: np.ndarray,
@@ -59,20 +57,18 @@ def tasks_figure(
     fig = plt.figure(figsize=(13, 7.4), dpi=130)
     grid = fig.add_gridspec(2, 4, width_ratios=[1, 1, 1, 1.25])
     for i, task in enumerate(tasks[:6]):
-        _top_view(fig.add_subplot(grid[i // 3, i % 3]), warehouse, task, paths_by_task.get(task.task_id, [])[:per_task])
+        top_view(fig.add_subplot(grid[i // 3, i % 3]), warehouse, task, paths_by_task.get(task.task_id, [])[:per_task])
     ax = fig.add_subplot(grid[:, 3])
     ax.imshow(room_frame)
     ax.set_axis_off()
     ax.set_title("room-view camera", fontsize=8)
     fig.suptitle(f"Six navigation tasks in warehouse {warehouse.env_id} with CRATE demonstrations", fontsize=10)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
-    plt.close(fig)
-    return Path(path)
+    return save_png(fig, path)
 
 
-def warehouse_tasks_figure(warehouse, tasks: Sequence, trajectories, path: Path, size: int = 384) -> Path:  # noqa: ANN001
+def warehouse_tasks_figure(warehouse: Warehouse, tasks: Iterable[Task], trajectories: pa.Table, path: Path,
+                           size: int = 384) -> Path:  # fmt: skip
     """The figure of ``warehouse``: its tasks among ``tasks``, its demonstrations among ``trajectories``
     (a crate trajectories table), and a room-view frame rendered at ``size`` px from the start centre."""
     from lvla.crate.tables import column_arrays

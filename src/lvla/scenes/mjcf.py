@@ -25,10 +25,12 @@ the onboard / room-view cameras. The text is deterministic: floats are rounded t
 from __future__ import annotations
 
 from collections.abc import Iterable
+from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from lvla.errors import ArtifactError
 from lvla.scenes.model import Warehouse
 
 WALL_THICKNESS = 0.1  # metres
@@ -117,3 +119,16 @@ def warehouse_mjcf(warehouse: Warehouse, extra_worldbody: str = "", extra_assets
         body.append(extra_worldbody)
     lines = [*_header(warehouse, extra_assets), "  <worldbody>", *body, "  </worldbody>", "</mujoco>"]
     return "\n".join(lines) + "\n"
+
+
+def mjcf_path(folder: Path, env_id: int) -> Path:
+    """Where stage ``scenes`` writes warehouse ``env_id``'s complete model (drone and cameras included)."""
+    return Path(folder) / f"env_{int(env_id):02d}.xml"
+
+
+def read_mjcf(folder: Path, env_id: int) -> str:
+    """The complete MJCF text of warehouse ``env_id`` from stage ``scenes``."""
+    path = mjcf_path(folder, env_id)
+    if not path.is_file():
+        raise ArtifactError(f"missing artifact {path}: it is written by stage 'scenes'; run `dvc repro scenes`")
+    return path.read_text()

@@ -12,7 +12,8 @@ Conventions shared by every module of :mod:`lvla.scenes`:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -34,35 +35,36 @@ def _check_box(what: str, lo: Vec3, hi: Vec3) -> None:
 
 
 @dataclass(frozen=True)
-class SceneSpec:
-    """Everything that shapes a randomized warehouse (lengths in metres, counts inclusive ranges)."""
+class SceneConfig:
+    """Everything that shapes a randomized warehouse (lengths in metres, counts inclusive ranges).
 
-    workspace: Vec3 = (10.0, 8.0, 3.2)  # room size W x D x H; the workspace box is [0,W]x[0,D]x[0,H]
-    n_shelves: tuple[int, int] = (2, 4)
-    n_crates: tuple[int, int] = (3, 6)
-    n_pallets: tuple[int, int] = (1, 3)
-    n_tables: tuple[int, int] = (1, 2)
-    start_half: Vec3 = (0.2, 0.2, 0.1)  # half-widths of the start region S; its bottom sits at z = clearance
-    target_half: Vec3 = (0.3, 0.3, 0.25)  # target box half-widths (a Mavic 2 Pro is ~0.32 x 0.24 x 0.08 m)
-    clearance: float = 0.32  # L-inf distance S and every target keep from every obstacle and from the walls
-    grid_step: float = 0.25  # resolution of the solvability grid
-    max_resamples: int = 100  # whole-layout redraws before giving up with a ValueError
-    min_gap: float = 0.9  # aisle: horizontal L-inf gap between any two obstacles, and from walls (shelves excepted)
-    min_target_separation: float = 1.0  # Euclidean distance between any two target centres (start pad included)
-    n_targets: tuple[int, int] = (6, 10)  # targets per env, start pad included; fewer than the low end -> redraw
+    Built from the ``scenes`` params section by :meth:`from_params`; the schema (``lvla.config.ScenesParams``)
+    checks the ranges.
+    """
+
+    workspace: Vec3  # room size W x D x H; the workspace box is [0,W]x[0,D]x[0,H]
+    n_shelves: tuple[int, int]
+    n_crates: tuple[int, int]
+    n_pallets: tuple[int, int]
+    n_tables: tuple[int, int]
+    start_half: Vec3  # half-widths of the start region S; its bottom sits at z = clearance
+    target_half: Vec3  # target box half-widths (a Mavic 2 Pro is ~0.32 x 0.24 x 0.08 m)
+    clearance: float  # L-inf distance S and every target keep from every obstacle and from the walls
+    grid_step: float  # resolution of the solvability grid
+    max_resamples: int  # whole-layout redraws before giving up with a ValueError
+    min_gap: float  # aisle: horizontal L-inf gap between any two obstacles, and from walls (shelves excepted)
+    min_target_separation: float  # Euclidean distance between any two target centres (start pad included)
+    n_targets: tuple[int, int]  # targets per env, start pad included; fewer than the low end -> redraw
 
     def __post_init__(self) -> None:
-        for field in ("workspace", "n_shelves", "n_crates", "n_pallets", "n_tables", "start_half", "target_half",
-                      "n_targets"):  # fmt: skip
-            object.__setattr__(self, field, tuple(getattr(self, field)))  # lists from YAML become tuples
-        for field in ("n_shelves", "n_crates", "n_pallets", "n_tables", "n_targets"):
-            lo, hi = getattr(self, field)
-            if not 0 <= lo <= hi:
-                raise ValueError(f"SceneSpec.{field}: need 0 <= low <= high, got {(lo, hi)}")
-        if self.n_targets[0] < 4:
-            raise ValueError("SceneSpec.n_targets: the low end must be >= 4 (start pad + three for reach_three)")
-        if min(self.workspace) <= 0 or self.grid_step <= 0 or self.clearance < 0 or self.max_resamples < 1:
-            raise ValueError("SceneSpec: workspace and grid_step must be > 0, clearance >= 0, max_resamples >= 1")
+        for name in ("workspace", "n_shelves", "n_crates", "n_pallets", "n_tables", "start_half", "target_half",
+                     "n_targets"):  # fmt: skip
+            object.__setattr__(self, name, tuple(getattr(self, name)))  # lists from YAML become tuples
+
+    @classmethod
+    def from_params(cls, scenes: Any) -> SceneConfig:
+        """From the ``scenes`` params section (``n_envs`` is the stage's count, not a warehouse's)."""
+        return cls(**{f.name: getattr(scenes, f.name) for f in fields(cls)})
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,12 @@ instruction string.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
 
 import pyarrow as pa
 
+from lvla.artifacts import read_table
 from lvla.scenes.model import Obstacle, Target, Task, Warehouse, vec3
 
 VEC3 = pa.list_(pa.float64(), 3)
@@ -143,3 +146,25 @@ def tasks_from_table(table: pa.Table) -> list[Task]:
         Task(r["env_id"], r["task_id"], r["family"], tuple(r["target_ids"]), r["instruction"])
         for r in _require_schema(table, TASKS_SCHEMA, "tasks").to_pylist()
     ]
+
+
+@dataclass(frozen=True)
+class Scenes:
+    """The scenes stage's warehouses by env id and tasks by (env id, task id)."""
+
+    warehouses: dict[int, Warehouse]
+    tasks: dict[tuple[int, int], Task]
+
+    def task(self, env_id: int, task_id: int) -> Task:
+        return self.tasks[(int(env_id), int(task_id))]
+
+
+def read_warehouses(envs: Path) -> dict[int, Warehouse]:
+    """The ``envs`` table of stage ``scenes`` as warehouses by env id (table order)."""
+    return {w.env_id: w for w in warehouses_from_table(read_table(envs, ENVS_SCHEMA, "scenes"))}
+
+
+def read_scenes(envs: Path, tasks: Path) -> Scenes:
+    """The ``envs`` and ``tasks`` tables of stage ``scenes`` as objects keyed by id (table order)."""
+    task_list = tasks_from_table(read_table(tasks, TASKS_SCHEMA, "scenes"))
+    return Scenes(read_warehouses(envs), {(t.env_id, t.task_id): t for t in task_list})

@@ -25,7 +25,7 @@ from collections import Counter
 
 import numpy as np
 
-from lvla.scenes.model import START_PAD_NAME, Obstacle, SceneSpec, Target, Vec3, Warehouse, vec3
+from lvla.scenes.model import START_PAD_NAME, Obstacle, SceneConfig, Target, Vec3, Warehouse, vec3
 from lvla.scenes.solvability import EPS, unreachable_targets
 
 PALETTE: dict[str, tuple[float, float, float, float]] = {
@@ -55,7 +55,7 @@ def _mm(values: np.ndarray) -> Vec3:
     return vec3(np.round(values, 3))
 
 
-def _place_start(spec: SceneSpec, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def _place_start(spec: SceneConfig, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """S near a random corner, 0-0.5 m further from the two walls than ``clearance``; bottom at ``clearance``."""
     size, width, c = np.asarray(spec.workspace), 2 * np.asarray(spec.start_half), spec.clearance
     jitter = np.round(rng.uniform(0.0, 0.5, size=2), 3)
@@ -65,7 +65,7 @@ def _place_start(spec: SceneSpec, rng: np.random.Generator) -> tuple[np.ndarray,
     return lo, lo + width
 
 
-def _shelf_footprint(spec: SceneSpec, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def _shelf_footprint(spec: SceneConfig, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """A shelf against a random wall: (lo, hi) of its footprint in the xy plane."""
     size = np.asarray(spec.workspace[:2])
     wall = int(rng.integers(0, 4))  # 0: x=0, 1: x=W, 2: y=0, 3: y=D
@@ -81,7 +81,7 @@ def _shelf_footprint(spec: SceneSpec, rng: np.random.Generator) -> tuple[np.ndar
     return lo, hi
 
 
-def _asset_size(kind: str, spec: SceneSpec, rng: np.random.Generator) -> tuple[np.ndarray, float]:
+def _asset_size(kind: str, spec: SceneConfig, rng: np.random.Generator) -> tuple[np.ndarray, float]:
     """Footprint (2,) and height of a free-standing asset, metres (footprint randomly rotated by 90 deg)."""
     if kind == "crate":
         edge = rng.uniform(0.4, 0.8)
@@ -93,14 +93,14 @@ def _asset_size(kind: str, spec: SceneSpec, rng: np.random.Generator) -> tuple[n
     return (footprint[::-1] if rng.integers(0, 2) else footprint), height
 
 
-def _shelf_height(spec: SceneSpec, rng: np.random.Generator) -> float:
+def _shelf_height(spec: SceneConfig, rng: np.random.Generator) -> float:
     """1.6-2.4 m, capped (1 mm below, for rounding) so that a target box fits above the shelf."""
     cap = spec.workspace[2] - 2 * spec.clearance - 2 * spec.target_half[2] - 0.001
     return rng.uniform(1.6, min(2.4, cap) if cap > 1.6 else 2.4)
 
 
 def _place_obstacle(
-    kind: str, spec: SceneSpec, rng: np.random.Generator, taken: list[tuple[np.ndarray, np.ndarray]]
+    kind: str, spec: SceneConfig, rng: np.random.Generator, taken: list[tuple[np.ndarray, np.ndarray]]
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """A 3-D box for one asset, ``min_gap`` clear of every footprint in ``taken``; None if none found."""
     size = np.asarray(spec.workspace[:2])
@@ -122,7 +122,7 @@ def _place_obstacle(
 
 
 def _place_obstacles(
-    spec: SceneSpec, rng: np.random.Generator, start: tuple[np.ndarray, np.ndarray]
+    spec: SceneConfig, rng: np.random.Generator, start: tuple[np.ndarray, np.ndarray]
 ) -> list[Obstacle] | str:
     """All obstacles of a draw, or the reason (str) the layout did not fit."""
     pad = max(0.0, spec.clearance - spec.min_gap)  # S keeps max(min_gap, clearance) from every footprint
@@ -132,7 +132,7 @@ def _place_obstacles(
         low, high = getattr(spec, "n_shelves" if kind == "shelf" else f"n_{kind}s")
         count = int(rng.integers(low, high + 1))
         if count > len(PALETTE):
-            raise ValueError(f"SceneSpec.n_{kind}s: at most {len(PALETTE)} per kind (palette size)")
+            raise ValueError(f"SceneConfig.n_{kind}s: at most {len(PALETTE)} per kind (palette size)")
         colours = rng.permutation(list(PALETTE))[:count]
         for colour in colours:
             box = _place_obstacle(kind, spec, rng, taken)
@@ -145,7 +145,7 @@ def _place_obstacles(
     return obstacles
 
 
-def _target_fits(lo: np.ndarray, hi: np.ndarray, spec: SceneSpec, boxes: np.ndarray) -> bool:
+def _target_fits(lo: np.ndarray, hi: np.ndarray, spec: SceneConfig, boxes: np.ndarray) -> bool:
     """Inside the workspace shrunk by ``clearance`` and ``clearance`` (L-inf) from every obstacle box."""
     c = spec.clearance
     if np.any(lo < c - EPS) or np.any(hi > np.asarray(spec.workspace) - c + EPS):
@@ -154,7 +154,7 @@ def _target_fits(lo: np.ndarray, hi: np.ndarray, spec: SceneSpec, boxes: np.ndar
 
 
 def _candidate(
-    obstacle: Obstacle, spec: SceneSpec, rng: np.random.Generator, boxes: np.ndarray
+    obstacle: Obstacle, spec: SceneConfig, rng: np.random.Generator, boxes: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, str] | None:
     """A target box (lo, hi, name) at one obstacle, or None if none fits."""
     half, c = np.asarray(spec.target_half), spec.clearance
@@ -183,7 +183,7 @@ def _candidate(
 
 
 def _place_targets(
-    obstacles: list[Obstacle], spec: SceneSpec, rng: np.random.Generator, start: tuple[np.ndarray, np.ndarray]
+    obstacles: list[Obstacle], spec: SceneConfig, rng: np.random.Generator, start: tuple[np.ndarray, np.ndarray]
 ) -> list[Target]:
     """The start pad (id 0), then at most one target per obstacle, kinds interleaved round-robin.
 
@@ -221,17 +221,17 @@ _RELAX = {
 }
 
 
-def _check_spec_fits(spec: SceneSpec) -> None:
+def _check_spec_fits(spec: SceneConfig) -> None:
     size, c = np.asarray(spec.workspace), spec.clearance
     for what, half in (("start_half", spec.start_half), ("target_half", spec.target_half)):
         if np.any(2 * np.asarray(half) > size - 2 * c):
             raise ValueError(
-                f"SceneSpec: a box of half-widths {what}={half} does not fit in the workspace {spec.workspace} "
+                f"SceneConfig: a box of half-widths {what}={half} does not fit in the workspace {spec.workspace} "
                 f"shrunk by clearance={c}; relax clearance or {what}, or enlarge workspace"
             )
 
 
-def generate_warehouse(env_id: int, spec: SceneSpec, rng: np.random.Generator) -> Warehouse:
+def generate_warehouse(env_id: int, spec: SceneConfig, rng: np.random.Generator) -> Warehouse:
     """A solvable random warehouse (see the module docstring); ValueError after ``max_resamples`` failed draws."""
     _check_spec_fits(spec)
     failures: Counter[str] = Counter()

@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -33,25 +34,30 @@ GRAVITY = 9.81
 
 
 @dataclass(frozen=True)
-class SimSettings:
+class SimConfig:
     """Closed-loop simulation parameters (SI units)."""
 
-    mode: str = "kinematic"  # kinematic | dynamic
-    rate_hz: float = 10.0
-    sigma_w: float = 0.0  # m: disturbance standard deviation per step and axis
-    v_max: float = 5.0  # m/s per axis
-    kp: float = 64.0  # 1/s² (dynamic): critically damped at 8 rad/s with kd = 16
-    kd: float = 16.0  # 1/s (dynamic)
-    thrust_to_weight: float = 2.0  # (dynamic)
-    physics_dt: float = 0.005  # s (dynamic)
-    heading_smoothing: float = 0.5
-    max_substep: float = 0.05  # m (kinematic collision checks)
+    mode: str  # kinematic | dynamic
+    rate_hz: float
+    sigma_w: float  # m: disturbance standard deviation per step and axis
+    v_max: float  # m/s per axis
+    kp: float  # 1/s² (dynamic): critically damped at 8 rad/s with kd = 16
+    kd: float  # 1/s (dynamic)
+    thrust_to_weight: float  # (dynamic)
+    physics_dt: float  # s (dynamic)
+    heading_smoothing: float
+    max_substep: float  # m (kinematic collision checks)
+
+    @classmethod
+    def from_params(cls, sim: Any, rate_hz: float) -> SimConfig:
+        """From the ``sim`` params section and the control rate."""
+        return cls(rate_hz=rate_hz, **{f.name: getattr(sim, f.name) for f in fields(cls) if f.name != "rate_hz"})
 
 
 class BatchSimulator:
     """B rollouts of one warehouse model; states are (x, y, z, yaw)."""
 
-    def __init__(self, xml: str, settings: SimSettings, resolution: int | None = None) -> None:
+    def __init__(self, xml: str, settings: SimConfig, resolution: int | None = None) -> None:
         if settings.mode not in ("kinematic", "dynamic"):
             raise ValueError(f"unknown tracking mode {settings.mode!r}; choose 'kinematic' or 'dynamic'")
         self.s = settings

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pyarrow as pa
 
@@ -42,3 +44,13 @@ def images_of(table: pa.Table, resolution: int) -> np.ndarray:
     """The image column as uint8 (N, H, W, 3)."""
     flat = table.column("image").combine_chunks().values.to_numpy()
     return flat.reshape(-1, resolution, resolution, 3)
+
+
+def shard_path(folder: Path, index: int) -> Path:
+    """Where stage ``render`` writes frame shard ``index``."""
+    return Path(folder) / f"frames-{index:04d}.parquet"
+
+
+def shard_paths(folder: Path) -> list[Path]:
+    """Every frame shard in ``folder``, in index order."""
+    return sorted(Path(folder).glob("frames-*.parquet"))

@@ -13,17 +13,20 @@ one split's count leaves the others' formulas unchanged.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 
 from lvla.errors import ParamsError
 from lvla.seeds import rng_for
 from lvla.stl.parser import to_text
-from lvla.stl.syntax import horizon, size
+from lvla.stl.syntax import Formula, horizon, size
 from lvla.stl.tables import BANK_SCHEMA
-from lvla.stl.templates import STRUCTURES, SamplerRanges, held_out_structures, sample_formula
+from lvla.stl.templates import STRUCTURES, SamplerRanges, Structure, held_out_structures, sample_formula
 
 
 class BankError(ParamsError):
@@ -39,11 +42,28 @@ class BankCounts:
     unseen_structure: int
 
 
-def build_bank(
-    counts: BankCounts, n_held_out: int, ranges: SamplerRanges, seed: int, max_attempts: int = 50
-) -> pd.DataFrame:
+@dataclass(frozen=True)
+class BankConfig:
+    """The bank Φ and the evaluation formula sets: counts, held-out structures, the sampler's ranges."""
+
+    counts: BankCounts
+    held_out_structures: int  # structures of the Unseen Structure split
+    ranges: SamplerRanges
+    max_attempts: int  # redraws per formula to keep every formula distinct
+
+    @classmethod
+    def from_params(cls, formulas: Any, signals: Sequence[str]) -> BankConfig:
+        """From the ``formulas`` params section and the vocabulary ``stl.signals``."""
+        f = formulas
+        ranges = SamplerRanges(tuple(signals), dict(f.thresholds), f.max_horizon, f.min_window, f.threshold_decimals)
+        counts = BankCounts(f.per_structure.train, f.per_structure.unseen_parameter, f.per_structure.unseen_structure)
+        return cls(counts, f.held_out_structures, ranges, f.max_attempts)
+
+
+def build_bank(cfg: BankConfig, seed: int) -> pd.DataFrame:
     """Sample the bank; one row per formula, columns as :data:`BANK_SCHEMA`."""
-    held_out = set(held_out_structures(n_held_out, rng_for(seed, "formulas", "held_out")))
+    counts, ranges, max_attempts = cfg.counts, cfg.ranges, cfg.max_attempts
+    held_out = set(held_out_structures(cfg.held_out_structures, rng_for(seed, "formulas", "held_out")))
     training = [s for s in STRUCTURES if s.id not in held_out]
     plan = [
         ("train", training, counts.train),
@@ -74,20 +94,8 @@ def build_bank(
     return pa.Table.from_pylist(rows, schema=BANK_SCHEMA).to_pandas()
 
 
-def build_bank_for(section, signals: tuple[str, ...], seed: int) -> pd.DataFrame:  # noqa: ANN001
-    """:func:`build_bank` from a ``formulas`` params section (:class:`lvla.config.FormulasConfig`)."""
-    ranges = SamplerRanges(
-        signals=tuple(signals),
-        thresholds=dict(section.thresholds),
-        max_horizon=section.max_horizon,
-        min_window=section.min_window,
-        decimals=section.threshold_decimals,
-    )
-    counts = BankCounts(**section.per_structure.model_dump())
-    return build_bank(counts, section.held_out_structures, ranges, seed, section.max_attempts)
-
-
-def _draw_distinct(structure, ranges, rng, taken, max_attempts, split):  # noqa: ANN001, ANN202
+def _draw_distinct(structure: Structure, ranges: SamplerRanges, rng: np.random.Generator, taken: set[str],
+                   max_attempts: int, split: str) -> tuple[str, Formula]:  # fmt: skip
     for _ in range(max_attempts):
         tree = sample_formula(structure, ranges, rng)
         text = to_text(tree)

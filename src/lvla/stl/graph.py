@@ -17,11 +17,15 @@ pre-order so node 0 is the root. Node features, in this column order:
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import torch
 
 from lvla.stl.parser import parse
 from lvla.stl.syntax import Always, And, Eventually, Formula, Implies, Not, Or, Predicate, Until, children
+
+if TYPE_CHECKING:
+    from torch_geometric.data import Batch, Data
 
 OPERATORS: tuple[str, ...] = ("and", "or", "not", "implies", "eventually", "always", "until", "le", "ge")
 _KIND = {
@@ -75,7 +79,7 @@ def graph_tensors(
     return x, edge_index
 
 
-def to_data(formula: Formula | str, signals: Sequence[str] = ("x", "y", "z")):  # noqa: ANN201
+def to_data(formula: Formula | str, signals: Sequence[str] = ("x", "y", "z")) -> Data:
     """A ``torch_geometric.data.Data`` with ``x`` and ``edge_index``."""
     from torch_geometric.data import Data
 
@@ -83,7 +87,7 @@ def to_data(formula: Formula | str, signals: Sequence[str] = ("x", "y", "z")):  
     return Data(x=x, edge_index=edge_index, num_nodes=x.shape[0])
 
 
-def to_batch(formulas: Sequence[Formula | str], signals: Sequence[str] = ("x", "y", "z")):  # noqa: ANN201
+def to_batch(formulas: Sequence[Formula | str], signals: Sequence[str] = ("x", "y", "z")) -> Batch:
     """Many formulas as one ``torch_geometric.data.Batch`` (``batch`` maps nodes to formulas)."""
     from torch_geometric.data import Batch
 

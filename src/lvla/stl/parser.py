@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import NamedTuple
 
 from lvla.errors import LvlaError
@@ -166,7 +166,7 @@ class _Parser:
                 return node(a, b, self.nested(self.unary))
         return self.primary()
 
-    def nested(self, rule):  # noqa: ANN001, ANN202 (a bound parser rule)
+    def nested(self, rule: Callable[[], Formula]) -> Formula:
         self.depth += 1
         if self.depth > MAX_DEPTH:
             raise STLSyntaxError(self.text, self.tok.pos, f"formula nested deeper than {MAX_DEPTH} levels")

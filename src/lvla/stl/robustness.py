@@ -19,6 +19,7 @@ import math
 import os
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any
 
 import numpy as np
 
@@ -59,11 +60,11 @@ class Evaluator:
         self.columns, self.sem = columns, semantics
         self.T = next(iter(columns.values())).shape[0]
 
-    def root(self, f: Formula):  # noqa: ANN201 (numpy or torch)
+    def root(self, f: Formula) -> Any:  # a numpy array, or a torch tensor under the smooth semantics
         """ρ at t = 0, shape (N,)."""
         return self.eval(f, 0, 0)[0]
 
-    def eval(self, f: Formula, lo: int, hi: int):  # noqa: ANN201
+    def eval(self, f: Formula, lo: int, hi: int) -> Any:
         """Values of ``f`` at times lo..hi (0 <= lo <= hi <= T-1), shape (hi-lo+1, N)."""
         sem = self.sem
         match f:
@@ -86,7 +87,7 @@ class Evaluator:
                 return self.until(left, right, lo, hi, a, b)
         raise TypeError(f"not an STL formula node: {f!r}")
 
-    def window(self, child: Formula, lo: int, hi: int, a: int, b: int, kind: str):  # noqa: ANN201
+    def window(self, child: Formula, lo: int, hi: int, a: int, b: int, kind: str) -> Any:
         """max/min over child[t+a .. t+b] for t in lo..hi; positions past the end hold the neutral element."""
         length, width = hi - lo + 1, b - a + 1
         fill = -INF if kind == "max" else INF
@@ -96,7 +97,7 @@ class Evaluator:
         values = self.sem.pad(values, length + width - 1, fill)
         return self.sem.window(values, width, length, kind)
 
-    def until(self, left: Formula, right: Formula, lo: int, hi: int, a: int, b: int):  # noqa: ANN201
+    def until(self, left: Formula, right: Formula, lo: int, hi: int, a: int, b: int) -> Any:
         """max over p in [t+a, t+b] of min(ρ2(p), min over q in [t, p-1] of ρ1(q)), as rtamt."""
         length = hi - lo + 1
         if lo + a > self.T - 1:
@@ -106,7 +107,7 @@ class Evaluator:
         phi2 = self.sem.pad(self.eval(right, lo, end), length + b, -INF)
         return self.sem.until(phi1, phi2, length, a, b)
 
-    def _column(self):  # noqa: ANN202
+    def _column(self) -> Any:
         return next(iter(self.columns.values()))
 
 

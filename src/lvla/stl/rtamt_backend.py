@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from lvla.stl.robustness import as_formulas, check_trajectories
 from lvla.stl.syntax import Formula
 
 
-def rtamt_spec(formula: Formula, signals: Sequence[str]):  # noqa: ANN201 (rtamt has no types)
+def rtamt_spec(formula: Formula, signals: Sequence[str]) -> Any:  # rtamt has no type stubs
     """A parsed rtamt discrete-time specification of ``formula`` over ``signals``."""
     import rtamt
 

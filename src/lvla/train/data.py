@@ -21,8 +21,15 @@ import numpy as np
 import pyarrow.parquet as pq
 import torch
 
+from lvla.artifacts import read_table
+from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
+from lvla.errors import ArtifactError
 from lvla.models.processor import Normalizer
-from lvla.sim.tables import images_of
+from lvla.scenes.tables import TASKS_SCHEMA
+from lvla.seeds import derive_seed
+from lvla.sim.tables import images_of, shard_paths
+from lvla.stl.tables import BANK_SCHEMA
 
 
 @dataclass
@@ -69,7 +76,7 @@ class Demonstrations:
 def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], int], np.ndarray, np.ndarray, np.ndarray]:
     """All render shards: ((traj, step) -> row, ego (F, R, R, 3), room, states (F, 7))."""
     ego, room, states, index = [], [], [], {}
-    for path in sorted(folder.glob("frames-*.parquet")):
+    for path in shard_paths(folder):
         table = pq.read_table(path)
         images = images_of(table, resolution)
         cameras = np.asarray(table.column("camera").to_pylist())
@@ -81,7 +88,7 @@ def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], in
         for key in (k for k, c in zip(keys, cameras, strict=True) if c == "ego"):
             index[key] = len(index)
     if not index:
-        raise FileNotFoundError(f"no frames-*.parquet in {folder}: run `dvc repro render`")
+        raise ArtifactError(f"no frame shards in {folder}: they are written by stage 'render'; run `dvc repro render`")
     return index, np.concatenate(ego), np.concatenate(room), np.concatenate(states)
 
 
@@ -111,3 +118,34 @@ def pair_windows(pos_steps: Sequence[int], n_windows: int, generator: torch.Gene
     else:
         picks = torch.randint(len(steps), (n_windows,), generator=generator)
     return sorted(steps[int(i)] for i in picks)
+
+
+def read_demonstrations(trajectories: Path, tasks: Path, bank: Path, frames: Path, resolution: int, chunk: int,
+                        episode_steps: int) -> Demonstrations:  # fmt: skip
+    """D with its rendered observations, every trajectory's instruction and the bank's formula texts."""
+    table = read_table(trajectories, TRAJECTORIES_SCHEMA, "crate")
+    ids = table.column("traj_id").to_pylist()
+    instructions = {(t["env_id"], t["task_id"]): t["instruction"]
+                    for t in read_table(tasks, TASKS_SCHEMA, "scenes").to_pylist()}  # fmt: skip
+    keys = zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(), strict=True)
+    formulas = read_table(bank, BANK_SCHEMA, "formulas", columns=["formula_id", "text"]).to_pandas()
+    index, ego, room, states = load_frames(frames, resolution)
+    return Demonstrations(dict(zip(ids, column_arrays(table, "position"), strict=True)),
+                          {i: instructions[k] for i, k in zip(ids, keys, strict=True)}, index, ego, room, states,
+                          dict(zip(formulas.formula_id, formulas.text, strict=True)), chunk, episode_steps)  # fmt: skip
+
+
+def read_d_plus(demos: Path, data: Demonstrations) -> np.ndarray:
+    """The D⁺ samples (traj_id, step, formula_id) of the curate stage's demos table."""
+    rows = read_table(demos, DEMOS_SCHEMA, "curate").to_pylist()
+    return sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], data)
+
+
+def split_pairs(pairs: Path, seed: int, held_out: float) -> tuple[np.ndarray, np.ndarray]:
+    """(training pairs, held-out pairs) of P as (pos, neg, formula) rows; each pair is held out by its own seeded
+    draw (not by position), so the split does not change when other pairs are added or removed."""
+    table = read_table(pairs, PAIRS_SCHEMA, "curate").to_pandas()
+    rows = table[["pos_traj_id", "neg_traj_id", "formula_id"]].to_numpy()
+    draw = np.array([derive_seed(seed, "train", "held_out_pair", p) / 2**64 for p in table.pair_id])
+    held = draw < held_out
+    return rows[~held], rows[held]

@@ -10,35 +10,55 @@ inputs) is ignored: the run restarts cleanly. The state file is deleted when the
 
 from __future__ import annotations
 
+import hashlib
 import math
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import torch
+from torch.optim.lr_scheduler import LRScheduler
 from tqdm import tqdm
 
 from lvla.artifacts import load_checkpoint, save_checkpoint
+from lvla.mappings import params_hash
 from lvla.tracking import Tracker
 
 StepFn = Callable[[torch.Generator], tuple[torch.Tensor, dict[str, float], int]]
 
 
 @dataclass(frozen=True)
-class LoopSettings:
+class LoopConfig:
+    """The optimiser, its schedule and the loop's bookkeeping."""
+
     steps: int
-    lr: float = 3e-4
-    warmup: int = 50
-    weight_decay: float = 1e-4
-    grad_clip: float = 1.0
-    save_every: int = 200
-    log_every: int = 10
+    lr: float
+    warmup: int  # linear warm-up steps
+    weight_decay: float
+    grad_clip: float  # max global gradient norm
+    save_every: int  # resumable state every this many steps
+    log_every: int
+
+    @classmethod
+    def from_params(cls, common: Any, steps: int) -> LoopConfig:
+        """From the ``train.common`` params section and the method's step count (warm-up at most ``steps``)."""
+        return cls(steps, common.lr, min(common.warmup, steps), common.weight_decay, common.grad_clip,
+                   common.save_every, common.log_every)  # fmt: skip
 
 
-def lr_factor(step: int, settings: LoopSettings) -> float:
+def fingerprint(params: Mapping[str, Any], init: Path | None) -> str:
+    """What a resumable state must match to be reused: the stage's params and its init checkpoint's bytes."""
+    digest = hashlib.sha256(params_hash(params).encode())
+    if init is not None:
+        digest.update(Path(init).read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def lr_factor(step: int, settings: LoopConfig) -> float:
     """Linear warm-up to 1, then cosine decay to 0.1 at the last step."""
     if step < settings.warmup:
         return (step + 1) / settings.warmup
@@ -46,7 +66,7 @@ def lr_factor(step: int, settings: LoopSettings) -> float:
     return 0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress)))
 
 
-def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopSettings, tracker: Tracker, seed: int,
+def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tracker: Tracker, seed: int,
                state_path: Path, fingerprint: str, desc: str) -> dict[str, float]:  # fmt: skip
     """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values."""
     params = [p for p in model.parameters() if p.requires_grad]
@@ -79,13 +99,15 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopSettings, 
     return last
 
 
-def _save(path: Path, fingerprint: str, step: int, model, optimizer, schedule, generator) -> None:  # noqa: ANN001
+def _save(path: Path, fingerprint: str, step: int, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
+          schedule: LRScheduler, generator: torch.Generator) -> None:  # fmt: skip
     state = {"fingerprint": fingerprint, "step": step, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
              "schedule": schedule.state_dict(), "generator": generator.get_state()}  # fmt: skip
     save_checkpoint(state, path)
 
 
-def _resume(path: Path, fingerprint: str, model, optimizer, schedule, generator) -> int:  # noqa: ANN001
+def _resume(path: Path, fingerprint: str, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
+            schedule: LRScheduler, generator: torch.Generator) -> int:  # fmt: skip
     """The step to start from: a saved state with this fingerprint, else 0 (a stale state is discarded)."""
     if not path.is_file():
         return 0

@@ -17,6 +17,7 @@ import torch
 from lvla.stl.parser import parse
 from lvla.stl.robustness import Evaluator
 from lvla.stl.smooth import SmoothSemantics
+from lvla.stl.syntax import Formula
 from lvla.train.huber import huber
 
 
@@ -45,10 +46,10 @@ def smooth_robustness_pairs(texts: Sequence[str], episodes: torch.Tensor, beta: 
     return torch.stack(values)
 
 
-_TREES: dict[tuple[str, tuple[str, ...]], object] = {}
+_TREES: dict[tuple[str, tuple[str, ...]], Formula] = {}
 
 
-def _tree(text: str, signals: tuple[str, ...]):  # noqa: ANN202
+def _tree(text: str, signals: tuple[str, ...]) -> Formula:
     key = (text, signals)
     if key not in _TREES:
         _TREES[key] = parse(text, signals)

@@ -14,11 +14,13 @@
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
+from typing import Any
 
 import torch
 
+from lvla.errors import ArtifactError, CheckpointMismatch
 from lvla.models.checkpoint import load_base_weights, load_policy
 from lvla.models.encoder_checkpoint import load_encoder
 from lvla.models.policy import Policy, PolicyConfig, set_trainable
@@ -29,7 +31,7 @@ DATA = ("demonstrations", "d_plus", "pairs")
 
 
 @dataclass(frozen=True)
-class MethodSpec:
+class MethodConfig:
     """One row of the methods table (params ``train.methods.<name>``)."""
 
     name: str
@@ -40,27 +42,40 @@ class MethodSpec:
     spec_location: str  # prefix | action_expert
     encoder: str  # pretrained | random (graph variants)
     steps: int
-    smooth_weight: float = 0.0  # λ_ρ
+    smooth_weight: float  # λ_ρ
+
+    @classmethod
+    def from_params(cls, name: str, method: Any) -> MethodConfig:
+        """From one ``train.methods`` entry (its ``*_artifact`` paths are the stage's wiring, not the method's)."""
+        return cls(name, **{f.name: getattr(method, f.name) for f in fields(cls) if f.name != "name"})
 
 
-def method_config(spec: MethodSpec, policy: PolicyConfig) -> PolicyConfig:
+def method_policy_config(spec: MethodConfig, policy: PolicyConfig) -> PolicyConfig:
     """The policy config of a method: the policy section with the method's variant switches."""
     cfg = replace(policy, spec_input=spec.spec_input, spec_location=spec.spec_location)
     return replace(cfg, lora_prefix_rank=0, lora_expert_rank=0) if spec.init is None else cfg
 
 
 def build_policy(
-    spec: MethodSpec, cfg: PolicyConfig, models: Path, seed: int
+    spec: MethodConfig, cfg: PolicyConfig, init_checkpoint: Path | None, encoder_checkpoint: Path | None, seed: int
 ) -> tuple[Policy, Normalizer | None, Policy | None]:
-    """(policy to train, inherited normalisation or None for base, frozen reference for Stage 2 or None)."""
+    """(policy to train, inherited normalisation or None for base, frozen reference for Stage 2 or None).
+
+    ``init_checkpoint`` is the checkpoint of method ``spec.init`` (unused by base), ``encoder_checkpoint``
+    the pre-trained E_STL (read only by a graph variant with ``encoder: pretrained`` that is not Stage 2).
+    """
     torch.manual_seed(seed)
     policy = Policy(cfg)
     if spec.init is None:
         return policy, None, None
-    init, normalizer, _ = load_policy(models / f"{spec.init}.pt", f"train@{spec.init}")
+    init, normalizer, state = load_policy(init_checkpoint, f"train@{spec.init}")
+    if state.get("method", {}).get("name") != spec.init:
+        raise ArtifactError(f"{init_checkpoint} is the checkpoint of {state.get('method', {}).get('name')!r}, not of "
+                            f"{spec.init!r}, the method {spec.name!r} starts from; fix train.methods.{spec.name}."
+                            "init_artifact")  # fmt: skip
     if spec.objective == "ipo":
         if init.cfg != cfg:
-            raise ValueError(f"{spec.name} must start from a method of the same config; {spec.init} differs")
+            raise CheckpointMismatch(f"{spec.name} must start from a method of the same config; {spec.init} differs")
         reference = copy.deepcopy(init).eval()
         for p in reference.parameters():
             p.requires_grad_(False)
@@ -68,7 +83,7 @@ def build_policy(
         return init, normalizer, reference
     load_base_weights(policy, init.state_dict())
     if cfg.spec_input == "graph" and spec.encoder == "pretrained":
-        encoder = load_encoder(models / "stl_encoder.pt", expected_cfg=cfg.encoder)
+        encoder = load_encoder(encoder_checkpoint, expected_cfg=cfg.encoder)
         policy.stl_encoder.load_state_dict(encoder.state_dict())
     set_trainable(policy)
     return policy, normalizer, None

@@ -7,7 +7,9 @@ resumed run continues the same stream.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -21,18 +23,31 @@ from lvla.train.losses import ipo_objective, one_step_actions, smooth_robustness
 
 
 @dataclass(frozen=True)
-class ObjectiveSettings:
-    """Batch sizes and the loss weights of the methods."""
+class ObjectiveConfig:
+    """Batch sizes and the loss weights of the methods (an objective's own fields are None for the others)."""
 
-    batch_size: int = 32
-    smooth_weight: float = 0.0  # λ_ρ (smooth methods)
-    smooth_beta: float = 10.0  # inverse temperature of ρ̃
-    ipo_beta: float = 20.0  # β
-    ipo_margin: float = 1.0  # c
-    ipo_delta: float = 1.0  # δ'
-    anchor_weight: float = 1.0  # λ
-    windows: int = 4  # |W_i|
-    pairs_per_step: int = 8
+    batch_size: int
+    smooth_weight: float  # λ_ρ (smooth methods)
+    smooth_beta: float | None  # inverse temperature of ρ̃
+    ipo_beta: float | None  # β
+    ipo_margin: float | None  # c
+    ipo_delta: float | None  # δ'
+    anchor_weight: float | None  # λ
+    windows: int | None  # |W_i|
+    pairs_per_step: int | None
+
+    @classmethod
+    def from_params(cls, train: Any, method: Any) -> ObjectiveConfig:
+        """From ``train.common``, the method's own ``train.objectives.<objective>`` section (the only one its
+        stage depends on) and one ``train.methods`` entry."""
+        beta = train.objectives.smooth.beta if method.objective == "smooth" else None
+        ipo = train.objectives.ipo if method.objective == "ipo" else None
+        fields = (
+            (ipo.beta, ipo.margin, ipo.delta, ipo.anchor_weight, ipo.windows, ipo.pairs_per_step)
+            if ipo
+            else (None,) * 6
+        )
+        return cls(train.common.batch_size, method.smooth_weight, beta, *fields)
 
 
 def _batch(processor: Processor, demos: Demonstrations, traj: np.ndarray, steps: np.ndarray,
@@ -55,7 +70,7 @@ def _noise(shape: tuple[int, ...], generator: torch.Generator) -> torch.Tensor:
 
 
 def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
-                       s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+                       s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
     """Conditional flow matching on sampled (traj, step[, formula]) rows."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
@@ -66,7 +81,7 @@ def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstratio
 
 
 def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
-                s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+                s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
     """L_FM + λ_ρ·(−ρ̃(ŝ, φ)), ŝ the one-step denoised chunk spliced into the demonstration."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]]
@@ -92,7 +107,7 @@ def trajectory_losses(policy: Policy, batch: dict[str, Any], actions: torch.Tens
     return per_sample.view(pairs, windows).mean(dim=1)
 
 
-def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s: ObjectiveSettings,
+def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s: ObjectiveConfig,
                generator: torch.Generator, device: torch.device):  # fmt: skip
     """Contexts ξ_{i,τ} = (o⁺_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated."""
     pos_traj, steps, formulas, neg_traj = [], [], [], []
@@ -110,7 +125,7 @@ def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s
 
 
 def ipo_step(policy: Policy, reference: Policy, processor: Processor, demos: Demonstrations, pairs: np.ndarray,
-             s: ObjectiveSettings, generator: torch.Generator, device: torch.device):  # fmt: skip
+             s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
     """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs."""
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
     batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
@@ -133,7 +148,7 @@ def preference_fractions(
     processor: Processor,
     demos: Demonstrations,
     pairs: np.ndarray,
-    s: ObjectiveSettings,
+    s: ObjectiveConfig,
     seed: int,
     device: torch.device,
 ) -> dict[str, float]:
@@ -158,3 +173,12 @@ def preference_fractions(
         ref.append(rp < rn)
     frac = lambda xs: float(torch.cat(xs).float().mean())  # noqa: E731
     return {"delta_positive": frac(gaps), "prefers_satisfying": frac(cur), "reference_prefers_satisfying": frac(ref)}
+
+
+def step_for(objective: str, policy: Policy, reference: Policy | None, processor: Processor, demos: Demonstrations,
+             data: np.ndarray, s: ObjectiveConfig, device: torch.device) -> Callable:  # fmt: skip
+    """The loop's step function of ``objective`` on ``data``: samples (traj, step[, formula]) or pairs for IPO."""
+    if objective == "ipo":
+        return partial(ipo_step, policy, reference, processor, demos, data, s, device=device)
+    fn = smooth_step if objective == "smooth" else flow_matching_step
+    return partial(fn, policy, processor, demos, data, s, device=device)

@@ -19,7 +19,8 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -44,16 +45,22 @@ EVAL_BATCH = 2048  # pairs per forward pass when evaluating
 class PretrainConfig:
     """Optimisation settings of :func:`pretrain_encoder` and the sizes of the discarded E_traj and g_ψ."""
 
-    epochs: int = 8
-    batch_size: int = 256
-    lr: float = 1e-3
-    weight_decay: float = 1e-4
-    huber_delta: float = 1.0  # δ of H_δ
-    rho_scale: float = 1.0  # c of tanh(ρ / c), metres
-    seed: int = 0
-    traj_width: int = 64  # E_traj hidden width and output dimension
-    head_width: int = 128  # g_ψ hidden width
-    room_scale: float = 10.0  # E_traj divides positions by this (m)
+    epochs: int
+    batch_size: int
+    lr: float
+    weight_decay: float
+    huber_delta: float  # δ of H_δ
+    rho_scale: float  # c of tanh(ρ / c), metres
+    seed: int
+    traj_width: int  # E_traj hidden width and output dimension
+    head_width: int  # g_ψ hidden width
+    room_scale: float = 10.0  # E_traj divides positions by this (m): an input scale, not a param
+
+    @classmethod
+    def from_params(cls, pretrain: Any, seed: int) -> PretrainConfig:
+        """From the ``encoder.pretrain`` params section and the global seed."""
+        names = [f.name for f in fields(cls) if f.name not in ("seed", "room_scale")]
+        return cls(seed=seed, **{n: getattr(pretrain, n) for n in names})
 
 
 class FormulaGraphs:
