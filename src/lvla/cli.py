@@ -12,7 +12,6 @@ import numpy as np
 from lvla import config
 from lvla.errors import LvlaError, ParamsError
 
-
 # Where `dvc repro` puts the artifacts the commands read (dvc.yaml's vars; tests/test_cli.py checks them).
 ARTIFACT_DEFAULTS = {"envs": "artifacts/scenes/envs.parquet", "tasks": "artifacts/scenes/tasks.parquet",
                      "trajectories": "artifacts/crate/trajectories.parquet"}  # fmt: skip
