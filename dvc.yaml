@@ -22,6 +22,7 @@ vars:
       encoder: artifacts/models/stl_encoder.pt
       encoder_metrics: reports/metrics/pretrain_encoder.json
       models: artifacts/models
+      snapshots: artifacts/snapshots
       train_metrics: reports/metrics/train
       train_state: artifacts/train_state
       eval: artifacts/eval
@@ -156,8 +157,10 @@ stages:
       - ${art.trajectories}
       - ${art.mjcf}
     params:
+      - rate_hz
       - render
       - sim.heading_smoothing
+      - monitor.episode_steps
     outs:
       - ${art.frames}
 
@@ -242,9 +245,10 @@ stages:
     do:
       cmd: >-
         python pipeline/train.py ${key} --frames ${art.frames} --trajectories ${art.trajectories}
-        --tasks ${art.tasks} --bank ${art.bank} --demos ${art.demos} --pairs ${art.pairs}
+        --envs ${art.envs} --tasks ${art.tasks} --bank ${art.bank} --demos ${art.demos} --pairs ${art.pairs}
         --init ${item.init_artifact} --stl-encoder ${item.encoder_artifact} --encoder ${art.encoder}
-        --checkpoint ${art.models}/${key}.pt --metrics ${art.train_metrics}/${key}.json
+        --checkpoint ${art.models}/${key}.pt --snapshots ${art.snapshots}/${key}
+        --metrics ${art.train_metrics}/${key}.json
         --state ${art.train_state}/${key}.pt
       deps:
         - pipeline/_common.py
@@ -261,6 +265,7 @@ stages:
         - src/lvla/models/layers.py
         - src/lvla/models/policy.py
         - src/lvla/models/processor.py
+        - src/lvla/models/scene.py
         - src/lvla/models/stl_encoder.py
         - src/lvla/models/tokenizer.py
         - src/lvla/models/vision.py
@@ -275,13 +280,16 @@ stages:
         - src/lvla/stl/syntax.py
         - src/lvla/stl/tables.py
         - src/lvla/train/data.py
+        - src/lvla/train/ema.py
         - src/lvla/train/huber.py
         - src/lvla/train/loop.py
         - src/lvla/train/losses.py
         - src/lvla/train/methods.py
         - src/lvla/train/objectives.py
+        - src/lvla/train/settings.py
         - ${art.frames}
         - ${art.trajectories}
+        - ${art.envs}
         - ${art.tasks}
         - ${art.bank}
         - ${art.demos}
@@ -300,6 +308,7 @@ stages:
         - train.methods.${key}
       outs:
         - ${art.models}/${key}.pt
+        - ${art.snapshots}/${key}
       metrics:
         - ${art.train_metrics}/${key}.json:
             cache: false
@@ -328,6 +337,7 @@ stages:
         - src/lvla/models/layers.py
         - src/lvla/models/policy.py
         - src/lvla/models/processor.py
+        - src/lvla/models/scene.py
         - src/lvla/models/stl_encoder.py
         - src/lvla/models/tokenizer.py
         - src/lvla/models/vision.py

@@ -89,7 +89,8 @@ sim:                         # the closed-loop simulator (used by render's headi
 
 render:                      # stage `render`: egocentric + room-view frames of every demonstration
   resolution: 64             # px, square
-  stride: 10                 # a frame pair every 10 steps (1 s)
+  stride: 10                 # a frame pair every 10 steps (1 s) of a flight
+  hover_stride: 30           # and every 30 steps of its hover phase, to the episode's end (monitor.episode_steps)
   shard_size: 50             # trajectories per output file
 
 monitor:                     # stage `monitor`: ρ(s, φ) for every trajectory and bank formula
@@ -148,6 +149,10 @@ policy:                      # the π0.5-shaped policy; frames at render.resolut
   chunk: 40                  # K actions per query
   inference_steps: 10        # Euler steps from t = 1 to 0
   use_state: true
+  use_time: true             # the episode step is part of the state: progress through the task, and STL's clock
+  scene_input: referenced    # assets: one token per asset of the scene description (kind, colour, box), a stand-in
+                             # for the VLM's grounding; referenced: also marked with the rank of its mention in the
+                             # instruction; none: pixels and words only (lvla.models.scene)
   spec_input: graph          # graph | text | none (each method overrides it)
   spec_location: prefix      # prefix | action_expert
   n_spec: 4                  # N_spec specification tokens
@@ -167,6 +172,10 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     grad_clip: 1.0
     save_every: 200          # resumable state every this many steps
     log_every: 10
+    state_noise: 0.05        # m: observed positions displaced in flow matching, so the chunks learn recoveries
+    ema_decay: 0.999         # the checkpoint holds the moving average of the weights (warm-up 1+t/10+t)
+    snapshots: 5             # copies of the weights every 20 % of training (`lvla diagnose curve`)
+    precision: fp32          # fp32 | bf16 autocast (`lvla bench policy` prints both)
   objectives:                # per objective: train@<method> depends only on its method's objective
     flow_matching: {}
     smooth:
@@ -179,46 +188,58 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       windows: 4             # |W_i| windows per pair
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
-  methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder)
+  methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder);
+                             # optim: the method's own values for keys of train.common (only its stage reruns)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 3000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet, encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder: pretrained, steps: 6000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch (reports/sweeps/base.md)
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt}
+       encoder_artifact: artifacts/models/stl_encoder.pt,
+       optim: {}}
     smooth_1x:
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt}
+       encoder_artifact: artifacts/models/stl_encoder.pt,
+       optim: {}}
     smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt}
+       encoder_artifact: artifacts/models/stl_encoder.pt,
+       optim: {}}
     logic_vla:
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: random, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}
     prompt_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}
     prompt_logic_vla:
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt}
+       encoder_artifact: artifacts/models/stl_encoder.pt,
+       optim: {}}
     action_expert_logic_vla:
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet}
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}
 
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
   actions_per_query: 40      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk)

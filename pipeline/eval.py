@@ -32,10 +32,11 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
         raise ArtifactError(f"{io.checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
                             f"{params.render.resolution}; rerun `dvc repro {stage}`")  # fmt: skip
     s, signals = EvalConfig.from_params(params), tuple(params.stl.signals)
-    entries = read_entries(io.entries, read_scenes(io.envs, io.tasks), io.bank)
+    scenes = read_scenes(io.envs, io.tasks)
+    entries = read_entries(io.entries, scenes, io.bank)
     # The checkpoint path is absolute: a Dask worker loads it from its own working directory.
-    jobs = [WarehouseJob(str(io.checkpoint.resolve()), stage, read_mjcf(io.mjcf, env), tuple(entries[env]), s, signals)
-            for env in sorted(entries)]  # fmt: skip
+    jobs = [WarehouseJob(str(io.checkpoint.resolve()), stage, read_mjcf(io.mjcf, env), scenes.warehouses[env],
+                         tuple(entries[env]), s, signals) for env in sorted(entries)]  # fmt: skip
     records = [r for part in fan_out(run_job, jobs, desc=f"eval@{io.key}", **fan_out_options(params)) for r in part]
     table = rollouts_table(records)
     write_parquet(table, io.rollouts, ROLLOUTS_SCHEMA)

@@ -11,29 +11,25 @@ from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
 from lvla.parallel import fan_out
 from lvla.scenes.mjcf import read_mjcf
-from lvla.sim.frames import Shard, render_shard
-from lvla.sim.tables import shard_path, shard_paths
+from lvla.sim.frames import RenderConfig, make_shards, render_shard
+from lvla.sim.tables import shard_paths
 from lvla.tracking import Tracker
 
 
 def render(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
-    cfg = params.render
+    cfg = RenderConfig.from_params(params)
     table = read_table(io.trajectories, TRAJECTORIES_SCHEMA, "crate")
     ids, envs = table.column("traj_id").to_pylist(), table.column("env_id").to_pylist()
-    positions, velocities = column_arrays(table, "position"), column_arrays(table, "velocity")
     models = {env: read_mjcf(io.mjcf, env) for env in sorted(set(envs))}
     for stale in shard_paths(io.frames):  # a previous run may have had more shards
         stale.unlink()
-    shards, out = [], io.frames.resolve()  # absolute: a Dask worker writes the shard from its own working directory
-    for index, first in enumerate(range(0, len(ids), cfg.shard_size)):
-        part = slice(first, first + cfg.shard_size)
-        used = set(envs[part])
-        shards.append(Shard(index, shard_path(out, index), tuple(ids[part]), tuple(envs[part]), tuple(positions[part]),
-                            tuple(velocities[part]), {e: models[e] for e in used}, cfg.resolution, cfg.stride,
-                            params.sim.heading_smoothing))  # fmt: skip
+    # Absolute: a Dask worker writes the shard from its own working directory.
+    shards = make_shards(io.frames.resolve(), ids, envs, column_arrays(table, "position"), models, cfg)
     rows = sum(fan_out(render_shard, shards, desc="render", **fan_out_options(params)))
     tracker.log_metrics({"frames": rows, "shards": len(shards), "trajectories": len(ids)})
-    every = f"{cfg.resolution} px, both cameras, every {cfg.stride} steps"
+    every = (
+        f"{cfg.resolution} px, both cameras, every {cfg.stride} steps of a flight and {cfg.hover_stride} of its hover"
+    )
     return f"{rows:,} frames ({every}) of {len(ids)} trajectories in {len(shards)} shards"
 
 

@@ -12,7 +12,7 @@ from _common import run_stage
 from lvla import config
 from lvla.artifacts import write_json
 from lvla.errors import ParamsError
-from lvla.models.checkpoint import save_policy
+from lvla.models.checkpoint import save_policy, save_weights, snapshot_path, snapshot_paths
 from lvla.models.policy import PolicyConfig
 from lvla.models.processor import Processor
 from lvla.seeds import derive_seed
@@ -21,9 +21,10 @@ from lvla.train.data import bc_samples, fit_normalizer, read_d_plus, read_demons
 from lvla.train.loop import LoopConfig, fingerprint, train_loop
 from lvla.train.methods import MethodConfig, build_policy, method_policy_config
 from lvla.train.objectives import ObjectiveConfig, preference_fractions, step_for
+from lvla.train.settings import optimisation
 
-PATHS = ("frames", "trajectories", "tasks", "bank", "demos", "pairs", "init", "stl_encoder", "encoder", "checkpoint",
-         "metrics", "state")  # fmt: skip
+PATHS = ("frames", "trajectories", "envs", "tasks", "bank", "demos", "pairs", "init", "stl_encoder", "encoder",
+         "checkpoint", "snapshots", "metrics", "state")  # fmt: skip
 
 
 def _method(params: config.Params, io: SimpleNamespace) -> config.MethodParams:
@@ -46,16 +47,16 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     cfg = method_policy_config(method, base)
     seed = derive_seed(params.seed, "train", io.key) % 2**63
     device = torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    demos = read_demonstrations(io.trajectories, io.tasks, io.bank, io.frames, params.render.resolution, cfg.chunk,
-                                params.monitor.episode_steps)  # fmt: skip
+    demos = read_demonstrations(io.trajectories, io.envs, io.tasks, io.bank, io.frames, params.render.resolution,
+                                cfg.chunk, params.monitor.episode_steps)  # fmt: skip
     init = io.init if method.init else None
     policy, normalizer, reference = build_policy(method, cfg, init, io.stl_encoder, seed)
-    normalizer = normalizer or fit_normalizer(demos)  # base: the statistics of all demonstrations
+    normalizer = normalizer or fit_normalizer(demos, cfg.use_time)  # base: the statistics of all demonstrations
     policy.to(device)
     if reference is not None:
         reference.to(device)
     processor = Processor(cfg, normalizer, signals)
-    objective = ObjectiveConfig.from_params(params.train, m)
+    objective = ObjectiveConfig.from_params(params.train, io.key)
     metrics: dict[str, float] = {}
     if method.objective == "ipo":
         data, held = split_pairs(io.pairs, params.seed, params.train.objectives.ipo.validation_pairs)
@@ -67,14 +68,21 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     else:
         data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.demos, demos)
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
-    loop = LoopConfig.from_params(params.train.common, method.steps)
+    loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
     resume = fingerprint(params.model_dump(mode="json"), init)
-    final = train_loop(policy, step, loop, tracker, seed, io.state, resume, f"train@{io.key}")
+    extra = {"method": asdict(method)}
+    for stale in snapshot_paths(io.snapshots):  # a previous run may have kept other steps
+        stale.unlink()
+
+    def snapshot(at: int, weights: dict) -> None:
+        save_weights(snapshot_path(io.snapshots, at), weights, cfg, normalizer, extra | {"step": at})
+
+    final = train_loop(policy, step, loop, tracker, seed, io.state, resume, f"train@{io.key}", snapshot)
     metrics |= {k: v for k, v in final.items() if k != "samples_per_s"} | {"steps": method.steps}
     if reference is not None:
         after = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
         metrics |= {f"held_out_{k}_after": v for k, v in after.items()}
-    save_policy(io.checkpoint, policy.cpu(), normalizer, extra={"method": asdict(method)})
+    save_policy(io.checkpoint, policy.cpu(), normalizer, extra=extra)
     write_json(metrics, io.metrics)  # results only: run timings are in MLflow and in `lvla timings`
     tracker.log_artifact(io.checkpoint)
     tracker.log_dict(metrics, "final_metrics.json")

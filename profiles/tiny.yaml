@@ -36,6 +36,7 @@ policy:
 render:
   resolution: 32
   stride: 20
+  hover_stride: 60
   shard_size: 10
 curate:
   start_cells: [1, 1, 1]     # three demonstrations per task: one group per (env, task)
@@ -55,13 +56,14 @@ train:
     warmup: 2
     save_every: 3
     log_every: 2
+    snapshots: 2
   objectives:
     ipo:
       windows: 2
       pairs_per_step: 2
       validation_pairs: 0.3
   methods:
-    base: {steps: 6}
+    base: {steps: 6, optim: {batch_size: 4}}   # the default profile's base batch is 64
     stl_sft: {steps: 4}
     smooth_1x: {steps: 4}
     smooth_2x: {steps: 4}

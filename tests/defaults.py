@@ -72,8 +72,8 @@ def loop_config(steps: int, **changes: Any) -> LoopConfig:
 
 def objective_config(**changes: Any) -> ObjectiveConfig:
     """Every objective's settings of the default profile together, with the STL-blind base's λ_ρ = 0."""
-    smooth = ObjectiveConfig.from_params(PARAMS.train, PARAMS.train.methods["smooth_1x"])
-    ipo = ObjectiveConfig.from_params(PARAMS.train, PARAMS.train.methods["logic_vla"])
+    smooth = ObjectiveConfig.from_params(PARAMS.train, "smooth_1x")
+    ipo = ObjectiveConfig.from_params(PARAMS.train, "logic_vla")
     merged = replace(ipo, smooth_weight=0.0, smooth_beta=smooth.smooth_beta)
     return replace(merged, **changes)
 

@@ -214,7 +214,8 @@ class RenderParams(ParamsSection):
     """Egocentric and room-view frames of every demonstration (stage ``render``)."""
 
     resolution: int = Field(ge=8, le=512)  # square frames (px)
-    stride: int = Field(ge=1)  # frames every this many 10 Hz steps
+    stride: int = Field(ge=1)  # frames every this many 10 Hz steps of a flight
+    hover_stride: int = Field(ge=1)  # and every this many of the hover after it (to monitor.episode_steps)
     shard_size: int = Field(ge=1)  # trajectories per output file (one fan-out task each)
 
 
@@ -306,6 +307,10 @@ class PolicyParams(ParamsSection):
     chunk: int = Field(ge=1)  # K actions per query
     inference_steps: int = Field(ge=1)  # Euler steps
     use_state: bool  # a drone-state token in the prefix
+    use_time: bool  # the episode step is part of the state token (progress through the task, the formula's clock)
+    # assets: a token per asset of the scene description; referenced: each also marked with the rank at which the
+    # instruction names it; none: pixels and words only (lvla.models.scene)
+    scene_input: Literal["referenced", "assets", "none"]
     spec_input: Literal["graph", "text", "none"]  # overridden per method by the train stages
     spec_location: Literal["prefix", "action_expert"]
     n_spec: int = Field(ge=1)  # N_spec specification tokens
@@ -332,9 +337,14 @@ class MethodParams(ParamsSection):
     smooth_weight: float = Field(ge=0)  # λ_ρ (objective smooth)
     init_artifact: str
     encoder_artifact: str
+    optim: dict[str, float | int | str]  # this method's values for keys of ``train.common`` (e.g. lr, batch_size)
 
     @model_validator(mode="after")
     def _consistent(self) -> MethodParams:
+        known = sorted(TrainCommonParams.model_fields)
+        unknown = sorted(set(self.optim) - set(known))
+        if unknown:
+            raise ValueError(f"optim: {unknown} are not keys of train.common; known: {known}")
         if (self.objective == "ipo") != (self.data == "pairs"):
             raise ValueError("data: the ipo objective trains on pairs, and only it does")
         if self.objective == "smooth" and self.smooth_weight <= 0:
@@ -360,6 +370,10 @@ class TrainCommonParams(ParamsSection):
     grad_clip: float = Field(gt=0)
     save_every: int = Field(ge=1)  # resumable state every this many steps
     log_every: int = Field(ge=1)
+    state_noise: float = Field(ge=0)  # m: observed positions displaced by N(0, σ²) in flow matching (recoveries)
+    ema_decay: float = Field(ge=0, lt=1)  # 0: keep the last weights; else their moving average (lvla.train.ema)
+    snapshots: int = Field(ge=1)  # evenly spaced copies of the weights, the last the final (the learning curve)
+    precision: Literal["fp32", "bf16"]  # bf16: autocast of the forward pass (pays from width 256 on this CPU)
 
 
 class FlowMatchingParams(ParamsSection):
@@ -415,6 +429,10 @@ class TrainParams(ParamsSection):
                 parent = self.methods[m.init]
                 if (parent.spec_input, parent.spec_location) != (m.spec_input, m.spec_location):
                     raise ValueError(f"methods.{name}.spec_input: Stage 2 must keep the spec pathway of {m.init!r}")
+            try:  # the merge itself is lvla.train.settings.optimisation; here only its values are checked
+                TrainCommonParams.model_validate(self.common.model_dump() | m.optim)
+            except ValidationError as err:
+                raise ValueError(f"methods.{name}.optim: {err.errors()[0]['msg']}") from None
         return self
 
 

@@ -82,6 +82,13 @@ def test_an_ipo_param_stales_exactly_the_ipo_stages(ran_repo):
     assert ran_repo.stale() == _stages("train", ipo) | {"train@smooth_1x", "train@smooth_2x"}
 
 
+def test_a_method_optim_override_stales_that_method_only(ran_repo):
+    ran_repo.set_param("train.methods.stl_sft.optim", {"lr": 1e-4})
+    # logic_vla and eval@stl_sft follow once its checkpoint changes; the report reads the method list from
+    # train.methods (DVC tracks a params section, not its keys), a few seconds
+    assert ran_repo.stale() == {"train@stl_sft", "report"}
+
+
 def test_a_code_change_stales_every_stage_that_imports_it_and_no_other(ran_repo):
     seeds = ran_repo.path / "src/lvla/seeds.py"
     seeds.write_text(seeds.read_text() + "\n# a changed line\n")

@@ -15,7 +15,9 @@ from tests.defaults import sim_config
 from tests.models.test_policy import SMALL
 from tests.sim.scenes import one_box
 
-NORM = Normalizer((0.0, 0.0, 0.0), (0.3, 0.3, 0.1), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
+NORM = Normalizer(
+    (0.0, 0.0, 0.0), (0.3, 0.3, 0.1), (5.0, 4.0, 1.5, 0, 1, 0, 0, 0, 100), (2.0, 2.0, 0.5, 1, 1, 1, 1, 1, 100)
+)
 SETTINGS = EvalConfig(episode_steps=20, actions_per_query=6, resolution=32, sim=sim_config(sigma_w=0.02))
 GOAL = np.array([[[2.2, 3.7, 1.0], [2.6, 4.3, 1.5]]])  # the target in front of the red crate
 
@@ -36,7 +38,7 @@ def setup():
 def _roll(setup, entries):
     policy, processor, xml = setup
     with torch.no_grad():
-        return rollout_warehouse(policy, processor, xml, entries, SETTINGS)
+        return rollout_warehouse(policy, processor, xml, one_box(), entries, SETTINGS, ("x", "y", "z"))
 
 
 def test_batched_rollouts_equal_one_by_one(setup):
@@ -93,7 +95,8 @@ def test_collision_task_and_robustness_at_known_steps():
     exact = EvalConfig(episode_steps=20, actions_per_query=6, resolution=32, sim=sim_config(sigma_w=0.0))
     entry = Entry(7, "seen", 1, "eventually[0:20](x >= 2.5)", "fly to the front of the red crate", GOAL,
                   np.array([[2.05, 4.0, 1.4]]), (3,))  # fmt: skip
-    (r,) = rollout_warehouse(StraightAhead(), Processor(SMALL, NORM), complete_mjcf(one_box()), [entry], exact)
+    (r,) = rollout_warehouse(StraightAhead(), Processor(SMALL, NORM), complete_mjcf(one_box()), one_box(), [entry],
+                             exact, ("x", "y", "z"))  # fmt: skip
     np.testing.assert_allclose(r["trajectory"][:, 0], 2.05 + 0.1 * np.arange(21), atol=1e-6)
     # The cylinder (r = 0.2) touches the box face x = 3.0 once the centre passes 2.8: at x = 2.85, step 8,
     # the 8th executed action (index 7).

@@ -15,11 +15,14 @@ from lvla.models.layers import JointLayer, block_mask
 from lvla.models.policy import Policy, PolicyConfig, parameter_count, set_trainable
 from lvla.models.processor import Normalizer, Processor
 from tests.defaults import encoder_config, policy_config
+from tests.sim.scenes import one_box
 
 SMALL = policy_config(resolution=32, width=32, expert_width=32, layers=2, heads=2, head_dim=16, chunk=8,
                      inference_steps=4, max_instruction_tokens=24, max_formula_tokens=48,
                      encoder=encoder_config(width=16, layers=2, out_dim=16))  # fmt: skip
-NORM = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
+NORM = Normalizer(
+    (0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 1, 0, 0, 0, 100), (2.0, 2.0, 0.5, 1, 1, 1, 1, 1, 100)
+)
 F1 = "(eventually[0:40](z >= 1.25)) and (always[0:30](x <= 8.5))"
 F2 = "(eventually[0:40](z >= 2.25)) and (always[0:30](x <= 8.5))"
 VARIANTS = [("graph", "prefix"), ("graph", "action_expert"), ("text", "prefix"), ("none", "prefix")]
@@ -29,7 +32,8 @@ def _batch(cfg: PolicyConfig, formula: str = F1, b: int = 3, seed: int = 0) -> d
     rng = np.random.default_rng(seed)
     frames = rng.integers(0, 255, (b, cfg.resolution, cfg.resolution, 3), dtype=np.uint8)
     batch = Processor(cfg, NORM).observations(frames, frames[::-1].copy(), ["fly to the top of the red shelf"] * b,
-                                              [formula] * b, rng.normal(size=(b, 7)))  # fmt: skip
+                                              [formula] * b, rng.normal(size=(b, 7)), np.arange(b) * 40,
+                                              [one_box()] * b)  # fmt: skip
     batch["actions"] = torch.as_tensor(rng.normal(size=(b, cfg.chunk, 3)), dtype=torch.float32)
     return batch
 
@@ -95,7 +99,7 @@ def test_a_tiny_model_overfits_a_small_batch():
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
-    assert float(loss) < first / 10
+    assert loss.item() < first / 10
 
 
 def test_euler_with_the_exact_velocity_recovers_the_target():

@@ -47,3 +47,15 @@ def test_round_trip_through_a_dict(norm):
 def test_checkpoint_keeps_per_index_statistics(tmp_path):
     path = save_policy(tmp_path / "m.pt", Policy(SMALL), PER_K)
     assert load_policy(path, "train@x")[1] == PER_K
+
+
+def test_a_checkpoint_of_other_code_is_refused_naming_the_stage(tmp_path):
+    from lvla.artifacts import load_checkpoint, save_checkpoint
+    from lvla.errors import CheckpointMismatch
+
+    path = save_policy(tmp_path / "m.pt", Policy(SMALL), PER_K)
+    state = load_checkpoint(path, "train@x")
+    del state["config"]["scene_input"]  # written before the field existed
+    save_checkpoint(state, path)
+    with pytest.raises(CheckpointMismatch, match="written by other code.*dvc repro train@x"):
+        load_policy(path, "train@x")

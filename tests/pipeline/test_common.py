@@ -27,7 +27,12 @@ def test_dvc_params_resolve_a_foreach_item():
     assert {"train.common", "train.objectives.ipo", "train.methods.logic_vla", "encoder.architecture"} <= set(keys)
     assert "train.objectives.smooth" not in keys and "encoder" not in keys
     assert "train.objectives.flow_matching" in _common.dvc_params("train@base", EVERYTHING, ROOT / "dvc.yaml")
-    assert _common.dvc_params("render", EVERYTHING, ROOT / "dvc.yaml") == ["render", "sim.heading_smoothing"]
+    assert _common.dvc_params("render", EVERYTHING, ROOT / "dvc.yaml") == [
+        "rate_hz",
+        "render",
+        "sim.heading_smoothing",
+        "monitor.episode_steps",
+    ]
 
 
 def test_unknown_stages_and_items_are_named():

@@ -98,3 +98,16 @@ def test_replaying_certified_demonstrations_never_collides():
         assert not sim.execute(chunks).any()
         for traj, flown in zip(trajectories, sim.trajectory(), strict=True):
             np.testing.assert_allclose(flown[: len(traj.position)], traj.position, atol=1e-9)
+
+
+def test_heading_and_velocity_follow_the_commands_not_the_disturbance():
+    sim = BatchSimulator(complete_mjcf(empty()), sim_config(sigma_w=0.05))
+    sim.reset(np.array([[1.0, 4.0, 1.0]]), seeds=[3])
+    yaw0 = sim.states[0, 3]
+    np.testing.assert_array_equal(sim.velocities, [[0.0, 0.0, 0.0]])  # nothing commanded yet
+    sim.execute(np.repeat([[[1.0, 4.0, 1.0]]], 20, axis=1))  # hold the start: hover under 5 cm gusts
+    assert sim.states[0, 3] == yaw0 and not np.allclose(sim.states[0, :3], [1.0, 4.0, 1.0])
+    np.testing.assert_array_equal(sim.velocities, [[0.0, 0.0, 0.0]])
+    sim.execute(line([1.0, 4.0, 1.0], [0.0, 0.2, 0.0], 3))  # fly north at 2 m/s
+    np.testing.assert_allclose(sim.velocities, [[0.0, 2.0, 0.0]], atol=1e-12)
+    assert sim.states[0, 3] != yaw0

@@ -147,3 +147,20 @@ def test_steps_are_reproducible_from_the_generator():
         )
         out.append(loss.item())
     assert out[0] == out[1]
+
+
+def test_a_displaced_observation_is_taught_the_way_back_to_the_demonstration():
+    from lvla.train.objectives import _batch
+
+    demos, cfg = demonstrations(), config(scene_input="assets", spec_input="none")
+    processor = Processor(cfg, NORM)
+    traj, steps, shift = np.array([1, 2]), np.array([10, 0]), np.array([[0.1, -0.2, 0.05], [0.0, 0.0, 0.0]])
+    plain = _batch(processor, demos, traj, steps, None, DEVICE)
+    moved = _batch(processor, demos, traj, steps, None, DEVICE, shift)
+    # the targets are the same absolute positions, so the offsets from the displaced position change by -shift
+    std = torch.tensor(NORM.action_std, dtype=torch.float32)
+    delta = (moved["actions"] - plain["actions"]) * std
+    torch.testing.assert_close(delta, torch.tensor(-shift, dtype=torch.float32)[:, None].expand_as(delta))
+    assert not torch.equal(moved["state"][0], plain["state"][0]) and torch.equal(moved["state"][1], plain["state"][1])
+    assert not torch.equal(moved["scene_boxes"][0], plain["scene_boxes"][0])  # the assets seen from there
+    assert torch.equal(moved["ego"], plain["ego"])  # the frames stay as rendered

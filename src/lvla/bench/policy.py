@@ -9,39 +9,54 @@ import torch
 
 from lvla.models.policy import Policy, PolicyConfig, parameter_count
 from lvla.models.processor import Normalizer, Processor
+from lvla.scenes.model import Warehouse
 
 FORMULA = "(eventually[0:120](always[0:20](z >= 1.25))) and (always[0:200](x <= 8.5))"
 INSTRUCTION = "fly to the top of the red shelf, then to the front of the blue crate, then return to the start pad"
 
 
-def _batch(cfg: PolicyConfig, size: int, rng: np.random.Generator) -> dict:
-    norm = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 0, 0, 0), (2.0, 2.0, 0.5, 1, 1, 1, 1))
+def _batch(cfg: PolicyConfig, warehouse: Warehouse, size: int, rng: np.random.Generator) -> dict:
+    dim = cfg.state_dim
+    norm = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), np.zeros(dim), np.ones(dim))
     frames = rng.integers(0, 255, (size, cfg.resolution, cfg.resolution, 3), dtype=np.uint8)
     batch = Processor(cfg, norm).observations(frames, frames, [INSTRUCTION] * size, [FORMULA] * size,
-                                              rng.normal(size=(size, 7)))  # fmt: skip
+                                              rng.normal(size=(size, 7)), rng.integers(0, 300, size),
+                                              [warehouse] * size)  # fmt: skip
     batch["actions"] = torch.randn(size, cfg.chunk, 3)
     return batch
 
 
-def bench_policy(cfg: PolicyConfig, batch_size: int = 32, steps: int = 10, seed: int = 0) -> dict[str, float]:
-    """Training throughput (forward + backward + AdamW step) and sampling latency at batch 1 and 64."""
-    torch.manual_seed(seed)
-    rng = np.random.default_rng(seed)
-    policy = Policy(cfg)
+def _train_rate(policy: Policy, batch: dict, steps: int, precision: str) -> float:
+    """Samples per second of forward (autocast at ``precision``) + backward + AdamW step."""
     optimizer = torch.optim.AdamW(policy.parameters(), lr=1e-4)
-    batch = _batch(cfg, batch_size, rng)
-    policy(batch)[0].backward()  # warm-up
-    start = time.perf_counter()
-    for _ in range(steps):
-        loss, _ = policy(batch)
+
+    def step() -> None:
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=precision == "bf16"):
+            loss, _ = policy(batch)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
-    train = steps * batch_size / (time.perf_counter() - start)
-    out = {"parameters": float(parameter_count(policy)), "train_samples_per_s": train}
+
+    step()  # warm-up
+    start = time.perf_counter()
+    for _ in range(steps):
+        step()
+    return steps * len(batch["actions"]) / (time.perf_counter() - start)
+
+
+def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, steps: int = 10,
+                 seed: int = 0) -> dict[str, float]:  # fmt: skip
+    """Training throughput in fp32 and with bf16 autocast, and sampling latency at batch 1 and 64."""
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    policy = Policy(cfg)
+    batch = _batch(cfg, warehouse, batch_size, rng)
+    out = {"parameters": float(parameter_count(policy))}
+    for precision in ("fp32", "bf16"):
+        out[f"train_samples_per_s_{precision}"] = _train_rate(policy, batch, steps, precision)
     policy.eval()
     for size in (1, 64):
-        obs = _batch(cfg, size, rng)
+        obs = _batch(cfg, warehouse, size, rng)
         policy.sample_actions(obs)
         start = time.perf_counter()
         for _ in range(3):
@@ -53,10 +68,13 @@ def bench_policy(cfg: PolicyConfig, batch_size: int = 32, steps: int = 10, seed:
 def report(cfg: PolicyConfig, r: dict[str, float]) -> str:
     return "\n".join(
         [
-            f"policy bench ({cfg.spec_input} spec at the {cfg.spec_location}, width {cfg.width}, {cfg.layers} layers, "
-            f"K={cfg.chunk}, {cfg.inference_steps} Euler steps, {cfg.resolution} px)",
+            f"policy bench ({cfg.spec_input} spec at the {cfg.spec_location}, scene {cfg.scene_input}, "
+            f"width {cfg.width}, {cfg.layers} layers, K={cfg.chunk}, {cfg.inference_steps} Euler steps, "
+            f"{cfg.resolution} px)",
             f"  parameters              : {r['parameters']:,.0f}",
-            f"  training                : {r['train_samples_per_s']:8.1f} samples/s",
+            f"  training fp32           : {r['train_samples_per_s_fp32']:8.1f} samples/s",
+            f"  training bf16 autocast  : {r['train_samples_per_s_bf16']:8.1f} samples/s "
+            f"({r['train_samples_per_s_bf16'] / r['train_samples_per_s_fp32']:.2f}x)",
             f"  sample_actions batch 1  : {r['sample_latency_s_batch1'] * 1e3:8.1f} ms",
             f"  sample_actions batch 64 : {r['sample_latency_s_batch64'] * 1e3:8.1f} ms",
         ]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import tempfile
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -40,14 +40,10 @@ def camera_fps(xml: str, resolution: int, frames: int = 300) -> dict[str, float]
 def stage_throughput(shards: Sequence[Shard], workers: int, runner: str = "processes") -> tuple[float, int]:
     """(frames per second, frames) of rendering ``shards`` through the fan-out, into a scratch folder."""
     with tempfile.TemporaryDirectory(prefix="lvla-bench-render-") as tmp:
-        moved = [Shard(s.index, Path(tmp) / s.path.name, *_fields(s)) for s in shards]
+        moved = [replace(s, path=Path(tmp) / s.path.name) for s in shards]
         start = time.perf_counter()
         rows = sum(fan_out(render_shard, moved, runner=runner, workers=workers, desc=f"render x{workers}"))
         return rows / (time.perf_counter() - start), rows
-
-
-def _fields(s: Shard) -> tuple[Any, ...]:
-    return (s.traj_ids, s.env_ids, s.positions, s.velocities, s.models, s.resolution, s.stride, s.smoothing)
 
 
 def closed_loop_steps(xml: str, starts: np.ndarray, sim_config: SimConfig, resolution: int, queries: int = 3,

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from lvla.evaluate.rollout import Entry, EvalConfig, rollout_warehouse
+from lvla.scenes.model import Warehouse
 
 
 @dataclass(frozen=True)
@@ -14,6 +15,7 @@ class WarehouseJob:
     checkpoint: str
     stage: str  # the stage that wrote the checkpoint, named by a load error
     xml: str
+    warehouse: Warehouse  # its scene description (the policy's asset tokens)
     entries: tuple[Entry, ...]
     settings: EvalConfig
     signals: tuple[str, ...]
@@ -34,4 +36,5 @@ def run_job(job: WarehouseJob) -> list[dict]:
     policy, normalizer, _ = load_policy(job.checkpoint, job.stage)
     processor = Processor(policy.cfg, normalizer, job.signals)
     with torch.no_grad():
-        return rollout_warehouse(policy, processor, job.xml, list(job.entries), job.settings, job.signals)
+        return rollout_warehouse(policy, processor, job.xml, job.warehouse, list(job.entries), job.settings,
+                                 job.signals)  # fmt: skip

@@ -20,6 +20,7 @@ import torch
 from lvla.evaluate.metrics import ordered_visits
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
+from lvla.scenes.model import Warehouse
 from lvla.sim.simulator import BatchSimulator, SimConfig
 from lvla.stl.robustness import robustness
 
@@ -55,37 +56,55 @@ class Entry:
     seeds: tuple[int, ...]  # one per initial state
 
 
-def _states(sim: BatchSimulator, rate_hz: float) -> np.ndarray:
-    """(B, 7): position, yaw and the velocity over the last step (zero before the first)."""
-    positions = [np.stack(p[-2:]) for p in sim.positions]
-    velocity = np.array([(p[-1] - p[0]) * rate_hz if len(p) == 2 else np.zeros(3) for p in positions])
-    return np.concatenate([sim.states, velocity], axis=1)
+def _states(sim: BatchSimulator) -> np.ndarray:
+    """(B, 7): position, heading and the commanded velocity over the last step (what training frames hold)."""
+    return np.concatenate([sim.states, sim.velocities], axis=1)
 
 
-def rollout_warehouse(policy: Policy, processor: Processor, xml: str, entries: list[Entry], s: EvalConfig,
-                      signals: tuple[str, ...] = ("x", "y", "z")) -> list[dict]:  # fmt: skip
-    """One record per rollout: ids, ρ, STL satisfied, NL task success, collision, safe, trajectory."""
-    flat = [(e, i) for e in entries for i in range(len(e.starts))]
-    starts = np.stack([e.starts[i] for e, i in flat])
+def flatten_entries(entries: list[Entry]) -> list[tuple[Entry, int]]:
+    """(entry, start index) of every rollout of ``entries``, in the batch's order."""
+    return [(e, i) for e in entries for i in range(len(e.starts))]
+
+
+def fly(policy: Policy, processor: Processor, sim: BatchSimulator, warehouse: Warehouse, entries: list[Entry],
+        s: EvalConfig, noise_scale: float = 1.0) -> list[tuple[int, np.ndarray]]:  # fmt: skip
+    """The closed loop: reset ``sim`` to every entry's starts and seeds, query the policy on the latest observation,
+    execute the first ``actions_per_query`` actions of its chunk, until ``episode_steps`` steps have run.
+
+    Returns (query step, chunks (B, K, 3) in metres) of every query. ``noise_scale`` scales the flow-matching
+    noise (1: the policy as trained; a diagnostic variant otherwise).
+    """
+    flat = flatten_entries(entries)
     seeds = [e.seeds[i] for e, i in flat]
-    sim = BatchSimulator(xml, s.sim, resolution=s.resolution)
-    sim.reset(starts, seeds)
+    sim.reset(np.stack([e.starts[i] for e, i in flat]), seeds)
     generators = [torch.Generator().manual_seed(int(seed) % 2**63) for seed in seeds]
-    instructions = [e.instruction for e, _ in flat]
-    formulas = [e.formula for e, _ in flat]
+    instructions, formulas = [e.instruction for e, _ in flat], [e.formula for e, _ in flat]
     policy.eval()
-    done = 0
+    done, queries = 0, []
     while done < s.episode_steps:
         obs = sim.observe()
-        states = _states(sim, s.sim.rate_hz)
-        batch = processor.observations(obs["ego"], obs["room"], instructions, formulas, states)
+        states = _states(sim)
+        batch = processor.observations(obs["ego"], obs["room"], instructions, formulas, states,
+                                       np.full(len(flat), done), [warehouse] * len(flat))  # fmt: skip
         noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators])
+        if noise_scale != 1.0:
+            noise = noise * noise_scale
         chunk = processor.normalizer.metres(policy.sample_actions(batch, noise=noise), states[:, :3])
         n = min(s.actions_per_query, s.episode_steps - done)
         sim.execute(chunk[:, :n])
+        queries.append((done, chunk))
         done += n
+    return queries
+
+
+def rollout_warehouse(policy: Policy, processor: Processor, xml: str, warehouse: Warehouse, entries: list[Entry],
+                      s: EvalConfig, signals: tuple[str, ...]) -> list[dict]:  # fmt: skip
+    """One record per rollout: ids, ρ, STL satisfied, NL task success, collision, safe, trajectory."""
+    sim = BatchSimulator(xml, s.sim, resolution=s.resolution)
+    fly(policy, processor, sim, warehouse, entries, s)
     trajectories = sim.trajectory()
     sim.close()
+    flat = flatten_entries(entries)
     return [_record(e, i, trajectories[k], sim.collisions[k], signals) for k, (e, i) in enumerate(flat)]
 
 

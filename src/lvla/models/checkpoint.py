@@ -26,14 +26,35 @@ def config_differences(found: dict[str, Any], expected: dict[str, Any]) -> list[
     return [f"{k} (checkpoint {a.get(k)!r}, params {b.get(k)!r})" for k in keys]
 
 
-def config_from_dict(data: dict[str, Any]) -> PolicyConfig:
-    return PolicyConfig(**{**data, "encoder": EncoderConfig(**data["encoder"])})
+def config_from_dict(data: dict[str, Any], path: Path | str = "checkpoint", stage: str = "train") -> PolicyConfig:
+    """The policy config a checkpoint records; one written by other code is refused, naming the stage to rerun."""
+    try:
+        return PolicyConfig(**{**data, "encoder": EncoderConfig(**data["encoder"])})
+    except (TypeError, KeyError) as err:
+        raise CheckpointMismatch(f"{path} was written by other code ({err}); rerun `dvc repro {stage}`") from None
 
 
 def save_policy(path: Path | str, policy: Policy, normalizer: Normalizer, extra: dict | None = None) -> Path:
     """Write {weights, config, normalization, **extra} atomically."""
-    state = {"weights": policy.state_dict(), "config": asdict(policy.cfg), "normalization": normalizer.to_dict()}
+    return save_weights(path, policy.state_dict(), policy.cfg, normalizer, extra)
+
+
+def save_weights(path: Path | str, weights: dict[str, Any], cfg: PolicyConfig, normalizer: Normalizer,
+                 extra: dict | None = None) -> Path:  # fmt: skip
+    """As :func:`save_policy`, from a state dict (e.g. averaged weights the model does not hold)."""
+    weights = {k: v.detach().cpu() for k, v in weights.items()}
+    state = {"weights": weights, "config": asdict(cfg), "normalization": normalizer.to_dict()}
     return save_checkpoint({**state, **(extra or {})}, path)
+
+
+def snapshot_path(folder: Path | str, step: int) -> Path:
+    """Where a training stage keeps its weights after ``step`` steps (the learning curve's checkpoints)."""
+    return Path(folder) / f"step_{step:07d}.pt"
+
+
+def snapshot_paths(folder: Path | str) -> list[Path]:
+    """Every snapshot in ``folder``, in step order."""
+    return sorted(Path(folder).glob("step_*.pt"))
 
 
 def load_policy(path: Path | str, stage: str, expected: PolicyConfig | None = None) -> tuple[Policy, Normalizer, dict]:
@@ -43,7 +64,7 @@ def load_policy(path: Path | str, stage: str, expected: PolicyConfig | None = No
         differences = config_differences(state["config"], asdict(expected))
         if differences:
             raise CheckpointMismatch(f"{path}: checkpoint config differs from the params in: {'; '.join(differences)}")
-    policy = Policy(config_from_dict(state["config"]))
+    policy = Policy(config_from_dict(state["config"], path, stage))
     policy.load_state_dict(state["weights"])
     return policy, Normalizer.from_dict(state["normalization"]), state
 

@@ -144,8 +144,9 @@ def block_mask(prefix_mask: torch.Tensor, n_expert: int) -> torch.Tensor:
     """
     b, p = prefix_mask.shape
     total = p + n_expert
-    real = torch.cat([prefix_mask, torch.ones(b, n_expert, dtype=torch.bool)], dim=1)
+    device = prefix_mask.device
+    real = torch.cat([prefix_mask, torch.ones(b, n_expert, dtype=torch.bool, device=device)], dim=1)
     cols = real[:, None, :].expand(b, total, total)
-    rows_prefix = torch.arange(total)[:, None] < p
-    cols_expert = torch.arange(total)[None, :] >= p
+    rows_prefix = torch.arange(total, device=device)[:, None] < p
+    cols_expert = torch.arange(total, device=device)[None, :] >= p
     return cols & ~(rows_prefix & cols_expert)[None]

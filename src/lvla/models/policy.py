@@ -25,10 +25,10 @@ from torch import nn
 
 from lvla.models.flow import euler, noisy_actions, sample_time, velocity_target
 from lvla.models.layers import JointLayer, LoRALinear, sinusoidal
+from lvla.models.scene import BOX_DIM, MAX_MENTIONS
 from lvla.models.stl_encoder import EncoderConfig, STLEncoder
 from lvla.models.vision import PatchEncoder
 
-STATE_DIM = 7  # x, y, z, yaw, vx, vy, vz
 ACTION_DIM = 3
 SPEC_MODULES = ("stl_encoder", "spec_projection")  # the STL pathway: fresh when loading an STL-blind base
 
@@ -47,6 +47,8 @@ class PolicyConfig:
     chunk: int  # K: actions per query (the paper executes 40 at 10 Hz)
     inference_steps: int  # Euler steps from t = 1 to 0
     use_state: bool  # a state token in the prefix
+    use_time: bool  # the episode time is part of the state (the task's progress, and STL's clock)
+    scene_input: str  # referenced | assets: a token per asset of the scene description (lvla.models.scene) | none
     spec_input: str  # graph | text | none (STL-blind)
     spec_location: str  # prefix | action_expert
     n_spec: int  # N_spec specification tokens
@@ -71,6 +73,13 @@ class PolicyConfig:
             raise ValueError(f"spec_input must be graph, text or none, got {self.spec_input!r}")
         if self.spec_location not in ("prefix", "action_expert"):
             raise ValueError(f"spec_location must be prefix or action_expert, got {self.spec_location!r}")
+        if self.scene_input not in ("referenced", "assets", "none"):
+            raise ValueError(f"scene_input must be referenced, assets or none, got {self.scene_input!r}")
+
+    @property
+    def state_dim(self) -> int:
+        """x, y, z, sin ψ, cos ψ, vx, vy, vz (and the time t in seconds with ``use_time``)."""
+        return 8 + int(self.use_time)
 
     @property
     def text_tokens(self) -> int:
@@ -86,7 +95,12 @@ class Policy(nn.Module):
         self.vision = PatchEncoder(cfg.resolution, cfg.width)
         self.token_embedding = nn.Embedding(cfg.vocab_size, cfg.width)
         self.text_position = nn.Parameter(torch.randn(1, cfg.text_tokens, cfg.width) * 0.02)
-        self.state_projection = nn.Linear(STATE_DIM, cfg.width) if cfg.use_state else None
+        self.state_projection = nn.Linear(cfg.state_dim, cfg.width) if cfg.use_state else None
+        if cfg.scene_input != "none":
+            self.scene_projection = nn.Linear(BOX_DIM, cfg.width)
+            self.scene_type = nn.Parameter(torch.randn(1, 1, cfg.width) * 0.02)
+        if cfg.scene_input == "referenced":
+            self.scene_mention = nn.Embedding(MAX_MENTIONS + 1, cfg.width)
         if cfg.spec_input == "graph":
             spec_width = cfg.width if cfg.spec_location == "prefix" else cfg.expert_width
             self.stl_encoder = STLEncoder(cfg.encoder)
@@ -110,20 +124,31 @@ class Policy(nn.Module):
         embedding = self.stl_encoder(batch["spec_graph"])
         return self.spec_projection(embedding).view(embedding.shape[0], self.cfg.n_spec, -1)
 
+    def scene_tokens(self, batch: dict[str, Any]) -> torch.Tensor:
+        """One token per asset (B, N, width): its colour and kind word embeddings, its box, a type embedding."""
+        words = self.token_embedding(batch["scene_words"]).sum(dim=2)
+        tokens = words + self.scene_projection(batch["scene_boxes"]) + self.scene_type
+        if self.cfg.scene_input == "referenced":
+            tokens = tokens + self.scene_mention(batch["scene_mentions"])
+        return tokens
+
     def prefix(self, batch: dict[str, Any], spec: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
-        """Prefix tokens (B, P, width) and their mask (B, P)."""
-        parts = [self.vision(batch["ego"], 0), self.vision(batch["room"], 1)]
+        """Prefix tokens (B, P, width) and their mask (B, P) of real tokens."""
         text = self.token_embedding(batch["text_ids"]) + self.text_position[:, : batch["text_ids"].shape[1]]
-        parts.append(text)
+        parts = [
+            (self.vision(batch["ego"], 0), None),
+            (self.vision(batch["room"], 1), None),
+            (text, batch["text_mask"]),
+        ]
+        if self.cfg.scene_input != "none":
+            parts.append((self.scene_tokens(batch), batch["scene_mask"]))
         if self.state_projection is not None:
-            parts.append(self.state_projection(batch["state"])[:, None])
+            parts.append((self.state_projection(batch["state"])[:, None], None))
         if spec is not None and self.cfg.spec_location == "prefix":
-            parts.append(spec)
-        tokens = torch.cat(parts, dim=1)
-        mask = torch.ones(tokens.shape[:2], dtype=torch.bool)
-        n_image = parts[0].shape[1] + parts[1].shape[1]
-        mask[:, n_image : n_image + text.shape[1]] = batch["text_mask"]
-        return tokens, mask
+            parts.append((spec, None))
+        tokens = torch.cat([t for t, _ in parts], dim=1)
+        masks = [torch.ones(t.shape[:2], dtype=torch.bool, device=t.device) if m is None else m for t, m in parts]
+        return tokens, torch.cat(masks, dim=1)
 
     def encode_prefix(self, batch: dict[str, Any]) -> dict[str, Any]:
         """Everything the denoiser needs from an observation: per-layer prefix keys/values and mask."""
@@ -158,7 +183,7 @@ class Policy(nn.Module):
         """Flow-matching loss on ``batch["actions"]`` (B, K, 3); per sample (B,) with reduction="none"."""
         actions = batch["actions"]
         noise = torch.randn_like(actions) if noise is None else noise
-        time = sample_time(actions.shape[0]) if time is None else time
+        time = sample_time(actions.shape[0], device=actions.device) if time is None else time
         v = self.velocity(self.encode_prefix(batch), noisy_actions(actions, noise, time), time)
         per_sample = (v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2))
         loss = per_sample.mean() if reduction == "mean" else per_sample
@@ -169,7 +194,7 @@ class Policy(nn.Module):
         """Chunks (B, K, 3) by Euler integration from noise, the prefix encoded once."""
         cache = self.encode_prefix(batch)
         b = batch["ego"].shape[0]
-        noise = torch.randn(b, self.cfg.chunk, ACTION_DIM) if noise is None else noise
+        noise = torch.randn(b, self.cfg.chunk, ACTION_DIM, device=batch["ego"].device) if noise is None else noise
         return euler(lambda x, t: self.velocity(cache, x, t), noise, self.cfg.inference_steps)
 
 

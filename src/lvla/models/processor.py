@@ -19,7 +19,9 @@ import numpy as np
 import torch
 
 from lvla.models.policy import PolicyConfig
+from lvla.models.scene import SceneTokens, scene_batch
 from lvla.models.tokenizer import Tokenizer
+from lvla.scenes.model import Warehouse
 from lvla.stl.graph import to_data
 
 if TYPE_CHECKING:
@@ -91,6 +93,19 @@ class Normalizer:
         return (states - _tensor(self.state_mean, states)) / _tensor(self.state_std, states)
 
 
+def state_features(states: np.ndarray, steps: np.ndarray, use_time: bool) -> np.ndarray:
+    """(B, 8 or 9): x, y, z, sin ψ, cos ψ, vx, vy, vz (and the episode step) from raw (B, 7) states.
+
+    The heading enters as its sine and cosine, so the policy sees no jump where ψ wraps at ±π.
+    """
+    states = np.asarray(states, dtype=np.float64)
+    yaw = states[:, 3:4]
+    parts = [states[:, :3], np.sin(yaw), np.cos(yaw), states[:, 4:7]]
+    if use_time:
+        parts.append(np.asarray(steps, dtype=np.float64).reshape(-1, 1))
+    return np.concatenate(parts, axis=1)
+
+
 class Processor:
     """Raw observations to the policy's batch dictionary."""
 
@@ -100,6 +115,7 @@ class Processor:
         if len(self.tokenizer) > cfg.vocab_size:
             raise ValueError(f"the tokenizer has {len(self.tokenizer)} tokens, more than vocab_size={cfg.vocab_size}")
         self._graphs: dict[str, object] = {}
+        self._scenes: dict[int, SceneTokens] = {}
 
     def graphs(self, formulas: Sequence[str]) -> Batch:
         """The formulas' syntax graphs as one Batch (each formula's graph is built once and cached)."""
@@ -110,6 +126,12 @@ class Processor:
                 self._graphs[f] = to_data(f, self.signals)
         return Batch.from_data_list([self._graphs[f] for f in formulas])
 
+    def scene(self, warehouse: Warehouse) -> SceneTokens:
+        """The asset tokens of ``warehouse`` (built once per warehouse and cached)."""
+        if warehouse.env_id not in self._scenes:
+            self._scenes[warehouse.env_id] = SceneTokens.of(warehouse, self.tokenizer)
+        return self._scenes[warehouse.env_id]
+
     def observations(
         self,
         ego: np.ndarray,
@@ -117,12 +139,19 @@ class Processor:
         instructions: Sequence[str],
         formulas: Sequence[str] | None,
         states: np.ndarray,
+        steps: np.ndarray,
+        warehouses: Sequence[Warehouse],
     ) -> dict:
-        """Frames uint8 (B, R, R, 3) per camera, texts, formula texts (unused by the none variant), states (B, 7)."""
+        """Frames uint8 (B, R, R, 3) per camera, texts, formula texts (unused by the none variant), raw states
+        (B, 7) = (x, y, z, ψ, vx, vy, vz) at episode steps (B,), and each sample's warehouse (its asset tokens)."""
         text_formulas = formulas if self.cfg.spec_input == "text" else None
         ids, mask = self.tokenizer.encode(instructions, self.cfg.text_tokens, text_formulas)
+        features = state_features(states, steps, self.cfg.use_time)
         batch = {"ego": torch.as_tensor(np.asarray(ego)), "room": torch.as_tensor(np.asarray(room)),
-                 "text_ids": ids, "text_mask": mask, "state": self.normalizer.states(states)}  # fmt: skip
+                 "text_ids": ids, "text_mask": mask, "state": self.normalizer.states(features)}  # fmt: skip
+        if self.cfg.scene_input != "none":
+            named = instructions if self.cfg.scene_input == "referenced" else None
+            batch |= scene_batch([self.scene(w) for w in warehouses], np.asarray(states)[:, :3], named)
         if self.cfg.spec_input == "graph":
             if formulas is None:
                 raise ValueError("the graph variant needs the formulas")

@@ -13,9 +13,12 @@ Tracking modes:
 
 In both modes the exogenous disturbance w_t ~ N(0, σ_w² I) is added to the position after every
 control step (a gust), drawn from each rollout's own seeded stream, so a batch gives exactly what
-its rollouts give one by one. Collisions (any contact of the drone's collision cylinder with the
-floor, a wall or an obstacle) are detected by MuJoCo's collision pass, in kinematic mode at
-sub-steps of at most ``max_substep`` metres so a fast step cannot jump through a thin box.
+its rollouts give one by one. The heading and the velocity a policy observes follow the commanded
+positions (the controller's own set-points), as in the rendered demonstrations, whose samples are
+the commands: a gust neither turns the drone nor shows up as motion. Collisions (any contact of the
+drone's collision cylinder with the floor, a wall or an obstacle) are detected by MuJoCo's collision
+pass, in kinematic mode at sub-steps of at most ``max_substep`` metres so a fast step cannot jump
+through a thin box.
 """
 
 from __future__ import annotations
@@ -79,6 +82,7 @@ class BatchSimulator:
         self.rngs = [np.random.default_rng(seed) for seed in seeds]
         self.datas = [mujoco.MjData(self.model) for _ in starts]
         self.positions = [[p.copy()] for p in starts]
+        self.commands = [[p.copy()] for p in starts]  # the start, then every commanded position
         self.yaws = [[initial_heading(p, centre)] for p in starts]
         self.collisions: list[list[bool]] = [[] for _ in starts]
         for data, p, yaw in zip(self.datas, starts, self.yaws, strict=True):
@@ -89,6 +93,15 @@ class BatchSimulator:
     def states(self) -> np.ndarray:
         """Current (B, 4) states."""
         return np.array([[*p[-1], y[-1]] for p, y in zip(self.positions, self.yaws, strict=True)])
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """(B, 3) commanded velocity over the last step, (c_t − c_{t−1})·rate (zero before the first step).
+
+        The controller knows its own set-points, so this is free of the disturbance; for a demonstration
+        (whose samples are the commands) it is the backward difference of its positions, as in training.
+        """
+        return np.array([(c[-1] - c[-2]) * self.s.rate_hz if len(c) > 1 else np.zeros(3) for c in self.commands])
 
     def observe(self) -> dict[str, np.ndarray]:
         """{"ego": (B, H, W, 3), "room": (B, H, W, 3), "state": (B, 4)} (frames only with a resolution)."""
@@ -114,10 +127,13 @@ class BatchSimulator:
         after = self._position(data)
         if self.s.sigma_w > 0:
             after = after + rng.normal(0.0, self.s.sigma_w, size=3)
-        yaw = float(next_heading(self.yaws[b][-1], after - before, self.s.heading_smoothing))
+        # The heading follows the commanded travel, not the disturbance: a hovering drone keeps its heading.
+        commanded = np.asarray(target, dtype=float) - self.commands[b][-1]
+        yaw = float(next_heading(self.yaws[b][-1], commanded, self.s.heading_smoothing))
         self._place(data, after, yaw)
         mujoco.mj_fwdPosition(self.model, data)
         collided |= self._in_contact(data)
+        self.commands[b].append(np.asarray(target, dtype=float).copy())
         self.positions[b].append(after)
         self.yaws[b].append(yaw)
         self.collisions[b].append(bool(collided))

@@ -25,8 +25,9 @@ from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
 from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
 from lvla.errors import ArtifactError
-from lvla.models.processor import Normalizer
-from lvla.scenes.tables import TASKS_SCHEMA
+from lvla.models.processor import Normalizer, Processor, state_features
+from lvla.scenes.model import Warehouse
+from lvla.scenes.tables import read_scenes
 from lvla.seeds import derive_seed
 from lvla.sim.tables import images_of, shard_paths
 from lvla.stl.tables import BANK_SCHEMA
@@ -38,6 +39,7 @@ class Demonstrations:
 
     positions: dict[int, np.ndarray]  # traj_id -> (n, 3)
     instructions: dict[int, str]  # traj_id -> NL task text
+    warehouses: dict[int, Warehouse]  # traj_id -> the warehouse it flies in
     frame_index: dict[tuple[int, int], int]  # (traj_id, step) -> row of the arrays below
     ego: np.ndarray  # (F, R, R, 3) uint8
     room: np.ndarray
@@ -52,8 +54,17 @@ class Demonstrations:
             self._steps.setdefault(t, []).append(s)
 
     def steps_of(self, traj_id: int) -> list[int]:
-        """Rendered decision steps of a trajectory, ascending."""
+        """Rendered decision steps of a trajectory, ascending (its hover phase included)."""
         return self._steps[traj_id]
+
+    def flight_steps_of(self, traj_id: int) -> list[int]:
+        """Rendered decision steps of a trajectory's flight (before it rests at its last sample)."""
+        return [s for s in self._steps[traj_id] if s < len(self.positions[traj_id])]
+
+    def position_at(self, traj_id: int, step: int) -> np.ndarray:
+        """(3,): the position at ``step``, the final state held past the end."""
+        pos = self.positions[traj_id]
+        return pos[min(int(step), len(pos) - 1)]
 
     def chunk_at(self, traj_id: int, step: int) -> np.ndarray:
         """(K, 3): positions after ``step``, the final state held past the end."""
@@ -68,9 +79,21 @@ class Demonstrations:
         return pos[idx]
 
     def observations(self, traj_ids: Sequence[int], steps: Sequence[int]) -> tuple[np.ndarray, ...]:
-        """Ego frames, room frames, states for (traj_id, step) pairs."""
+        """Ego frames, room frames, raw states (x, y, z, ψ, vx, vy, vz) for (traj_id, step) pairs."""
         rows = np.array([self.frame_index[(int(t), int(s))] for t, s in zip(traj_ids, steps, strict=True)])
         return self.ego[rows], self.room[rows], self.states[rows]
+
+    def observed(self, processor: Processor, traj_ids: Sequence[int], steps: Sequence[int],
+                 formulas: Sequence[str] | None, shift: np.ndarray | None = None) -> dict:  # fmt: skip
+        """The policy's batch (before actions) for (traj_id, step) pairs, conditioned on ``formulas``; ``shift``
+        (B, 3) displaces the observed positions (the frames stay as rendered)."""
+        ego, room, states = self.observations(traj_ids, steps)
+        if shift is not None:
+            states = states.copy()
+            states[:, :3] += shift
+        instructions = [self.instructions[int(t)] for t in traj_ids]
+        warehouses = [self.warehouses[int(t)] for t in traj_ids]
+        return processor.observations(ego, room, instructions, formulas, states, np.asarray(steps), warehouses)
 
 
 def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], int], np.ndarray, np.ndarray, np.ndarray]:
@@ -92,11 +115,12 @@ def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], in
     return index, np.concatenate(ego), np.concatenate(room), np.concatenate(states)
 
 
-def fit_normalizer(demos: Demonstrations) -> Normalizer:
-    """Statistics of every rendered decision step of D: chunk offsets a_k − p_τ and states."""
+def fit_normalizer(demos: Demonstrations, use_time: bool) -> Normalizer:
+    """Statistics of every rendered decision step of D: chunk offsets a_k − p_τ and state features."""
     keys = sorted(demos.frame_index)
-    offsets = np.stack([demos.chunk_at(t, s) - demos.positions[t][s] for t, s in keys])
-    return Normalizer.fit(offsets, demos.states[[demos.frame_index[k] for k in keys]])
+    offsets = np.stack([demos.chunk_at(t, s) - demos.position_at(t, s) for t, s in keys])
+    states = demos.states[[demos.frame_index[k] for k in keys]]
+    return Normalizer.fit(offsets, state_features(states, np.array([s for _, s in keys]), use_time))
 
 
 def bc_samples(demos: Demonstrations) -> np.ndarray:
@@ -120,19 +144,20 @@ def pair_windows(pos_steps: Sequence[int], n_windows: int, generator: torch.Gene
     return sorted(steps[int(i)] for i in picks)
 
 
-def read_demonstrations(trajectories: Path, tasks: Path, bank: Path, frames: Path, resolution: int, chunk: int,
-                        episode_steps: int) -> Demonstrations:  # fmt: skip
-    """D with its rendered observations, every trajectory's instruction and the bank's formula texts."""
+def read_demonstrations(trajectories: Path, envs: Path, tasks: Path, bank: Path, frames: Path, resolution: int,
+                        chunk: int, episode_steps: int) -> Demonstrations:  # fmt: skip
+    """D with its rendered observations, every trajectory's warehouse and instruction, the bank's formula texts."""
     table = read_table(trajectories, TRAJECTORIES_SCHEMA, "crate")
     ids = table.column("traj_id").to_pylist()
-    instructions = {(t["env_id"], t["task_id"]): t["instruction"]
-                    for t in read_table(tasks, TASKS_SCHEMA, "scenes").to_pylist()}  # fmt: skip
-    keys = zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(), strict=True)
+    scenes = read_scenes(envs, tasks)
+    keys = list(zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(), strict=True))
     formulas = read_table(bank, BANK_SCHEMA, "formulas", columns=["formula_id", "text"]).to_pandas()
     index, ego, room, states = load_frames(frames, resolution)
     return Demonstrations(dict(zip(ids, column_arrays(table, "position"), strict=True)),
-                          {i: instructions[k] for i, k in zip(ids, keys, strict=True)}, index, ego, room, states,
-                          dict(zip(formulas.formula_id, formulas.text, strict=True)), chunk, episode_steps)  # fmt: skip
+                          {i: scenes.task(*k).instruction for i, k in zip(ids, keys, strict=True)},
+                          {i: scenes.warehouses[k[0]] for i, k in zip(ids, keys, strict=True)}, index, ego, room,
+                          states, dict(zip(formulas.formula_id, formulas.text, strict=True)), chunk,
+                          episode_steps)  # fmt: skip
 
 
 def read_d_plus(demos: Path, data: Demonstrations) -> np.ndarray:

@@ -27,6 +27,7 @@ from tqdm import tqdm
 from lvla.artifacts import load_checkpoint, save_checkpoint
 from lvla.mappings import params_hash
 from lvla.tracking import Tracker
+from lvla.train.ema import Ema
 
 StepFn = Callable[[torch.Generator], tuple[torch.Tensor, dict[str, float], int]]
 
@@ -42,12 +43,20 @@ class LoopConfig:
     grad_clip: float  # max global gradient norm
     save_every: int  # resumable state every this many steps
     log_every: int
+    ema_decay: float  # 0: evaluate the last weights; else their moving average (lvla.train.ema)
+    snapshots: int  # copies of the (averaged) weights at evenly spaced steps, for the learning curve
+    precision: str  # fp32 | bf16 (autocast of the forward pass on the CPU)
 
     @classmethod
     def from_params(cls, common: Any, steps: int) -> LoopConfig:
         """From the ``train.common`` params section and the method's step count (warm-up at most ``steps``)."""
         return cls(steps, common.lr, min(common.warmup, steps), common.weight_decay, common.grad_clip,
-                   common.save_every, common.log_every)  # fmt: skip
+                   common.save_every, common.log_every, common.ema_decay, common.snapshots,
+                   common.precision)  # fmt: skip
+
+    def snapshot_steps(self) -> list[int]:
+        """The steps after which a snapshot is kept: ``snapshots`` evenly spaced, the last one the final step."""
+        return sorted({max(1, round(self.steps * (i + 1) / self.snapshots)) for i in range(self.snapshots)})
 
 
 def fingerprint(params: Mapping[str, Any], init: Path | None) -> str:
@@ -66,25 +75,39 @@ def lr_factor(step: int, settings: LoopConfig) -> float:
     return 0.1 + 0.9 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress)))
 
 
+Snapshot = Callable[[int, dict[str, torch.Tensor]], None]
+
+
 def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tracker: Tracker, seed: int,
-               state_path: Path, fingerprint: str, desc: str) -> dict[str, float]:  # fmt: skip
-    """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values."""
+               state_path: Path, fingerprint: str, desc: str,
+               snapshot: Snapshot | None = None) -> dict[str, float]:  # fmt: skip
+    """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values.
+
+    With ``ema_decay`` the model ends holding the moving average of its weights; ``snapshot(step, state)``
+    receives the (averaged) state dict at every step of :meth:`LoopConfig.snapshot_steps`.
+    """
     params = [p for p in model.parameters() if p.requires_grad]
     optimizer = torch.optim.AdamW(params, lr=settings.lr, weight_decay=settings.weight_decay)
     schedule = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda s: lr_factor(s, settings))
     generator = torch.Generator().manual_seed(seed)
-    start = _resume(state_path, fingerprint, model, optimizer, schedule, generator)
+    ema = Ema(model, settings.ema_decay) if settings.ema_decay > 0 else None
+    start = _resume(state_path, fingerprint, model, optimizer, schedule, generator, ema)
     last: dict[str, float] = {}
     bar = tqdm(range(start, settings.steps), desc=desc, file=sys.stderr, initial=start, total=settings.steps,
                disable=os.environ.get("LVLA_PROGRESS") == "0")  # fmt: skip
-    clock, seen = time.perf_counter(), 0
+    clock, seen, keep = time.perf_counter(), 0, set(settings.snapshot_steps())
     for step in bar:
-        loss, logs, samples = step_fn(generator)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=settings.precision == "bf16"):
+            loss, logs, samples = step_fn(generator)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
         grad_norm = float(torch.nn.utils.clip_grad_norm_(params, settings.grad_clip))
         optimizer.step()
         schedule.step()
+        if ema is not None:
+            ema.update(model, step)
+        if snapshot is not None and step + 1 in keep:
+            snapshot(step + 1, ema.averaged(model) if ema is not None else dict(model.state_dict()))
         seen += samples
         if (step + 1) % settings.log_every == 0 or step + 1 == settings.steps:
             rate = seen / max(time.perf_counter() - clock, 1e-9)
@@ -94,20 +117,23 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
             bar.set_postfix(loss=f"{last['loss']:.4f}")
             clock, seen = time.perf_counter(), 0
         if (step + 1) % settings.save_every == 0 and step + 1 < settings.steps:
-            _save(state_path, fingerprint, step + 1, model, optimizer, schedule, generator)
+            _save(state_path, fingerprint, step + 1, model, optimizer, schedule, generator, ema)
+    if ema is not None:
+        ema.copy_to(model)
     state_path.unlink(missing_ok=True)
     return last
 
 
 def _save(path: Path, fingerprint: str, step: int, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
-          schedule: LRScheduler, generator: torch.Generator) -> None:  # fmt: skip
+          schedule: LRScheduler, generator: torch.Generator, ema: Ema | None) -> None:  # fmt: skip
     state = {"fingerprint": fingerprint, "step": step, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
-             "schedule": schedule.state_dict(), "generator": generator.get_state()}  # fmt: skip
+             "schedule": schedule.state_dict(), "generator": generator.get_state(),
+             "ema": ema.state_dict() if ema is not None else {}}  # fmt: skip
     save_checkpoint(state, path)
 
 
 def _resume(path: Path, fingerprint: str, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
-            schedule: LRScheduler, generator: torch.Generator) -> int:  # fmt: skip
+            schedule: LRScheduler, generator: torch.Generator, ema: Ema | None) -> int:  # fmt: skip
     """The step to start from: a saved state with this fingerprint, else 0 (a stale state is discarded)."""
     if not path.is_file():
         return 0
@@ -120,5 +146,7 @@ def _resume(path: Path, fingerprint: str, model: torch.nn.Module, optimizer: tor
     optimizer.load_state_dict(state["optimizer"])
     schedule.load_state_dict(state["schedule"])
     generator.set_state(state["generator"])
+    if ema is not None:
+        ema.load_state_dict(state["ema"])
     print(f"{path}: resuming at step {state['step']}", file=sys.stderr)
     return int(state["step"])

@@ -20,6 +20,7 @@ from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.train.data import Demonstrations, pair_windows
 from lvla.train.losses import ipo_objective, one_step_actions, smooth_robustness_pairs, spliced_episodes
+from lvla.train.settings import optimisation
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,7 @@ class ObjectiveConfig:
     """Batch sizes and the loss weights of the methods (an objective's own fields are None for the others)."""
 
     batch_size: int
+    state_noise: float  # m: std of the displacement of observed positions in flow matching (recoveries)
     smooth_weight: float  # λ_ρ (smooth methods)
     smooth_beta: float | None  # inverse temperature of ρ̃
     ipo_beta: float | None  # β
@@ -37,9 +39,11 @@ class ObjectiveConfig:
     pairs_per_step: int | None
 
     @classmethod
-    def from_params(cls, train: Any, method: Any) -> ObjectiveConfig:
-        """From ``train.common``, the method's own ``train.objectives.<objective>`` section (the only one its
-        stage depends on) and one ``train.methods`` entry."""
+    def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
+        """For method ``name``: its ``train.common`` values (with its ``optim`` overrides), its own
+        ``train.objectives.<objective>`` section (the only one its stage depends on) and its ``train.methods`` entry."""
+        method = train.methods[name]
+        common = optimisation(train.common, method)
         beta = train.objectives.smooth.beta if method.objective == "smooth" else None
         ipo = train.objectives.ipo if method.objective == "ipo" else None
         fields = (
@@ -47,22 +51,31 @@ class ObjectiveConfig:
             if ipo
             else (None,) * 6
         )
-        return cls(train.common.batch_size, method.smooth_weight, beta, *fields)
+        return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields)
 
 
 def _batch(processor: Processor, demos: Demonstrations, traj: np.ndarray, steps: np.ndarray,
-           formulas: list[str] | None, device: torch.device) -> dict[str, Any]:  # fmt: skip
-    ego, room, states = demos.observations(traj, steps)
-    instructions = [demos.instructions[int(t)] for t in traj]
-    batch = processor.observations(ego, room, instructions, formulas, states)
+           formulas: list[str] | None, device: torch.device,
+           shift: np.ndarray | None = None) -> dict[str, Any]:  # fmt: skip
+    """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
+    demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn)."""
+    batch = demos.observed(processor, traj, steps, formulas, shift)
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(traj, steps, strict=True)])
-    batch["actions"] = processor.normalizer.actions(chunks, origins(demos, traj, steps))
+    origin = origins(demos, traj, steps) + (0.0 if shift is None else shift)
+    batch["actions"] = processor.normalizer.actions(chunks, origin)
     return {k: v.to(device) for k, v in batch.items()}
+
+
+def _shift(s: ObjectiveConfig, rows: int, generator: torch.Generator) -> np.ndarray | None:
+    """(rows, 3) position noise N(0, state_noise²) per axis, or None (no draw: the stream is unchanged)."""
+    if not s.state_noise:
+        return None
+    return (torch.randn(rows, 3, generator=generator) * s.state_noise).double().numpy()
 
 
 def origins(demos: Demonstrations, traj: np.ndarray, steps: np.ndarray) -> np.ndarray:
     """(B, 3): the positions p_τ the chunks are offsets from."""
-    return np.stack([demos.positions[int(t)][int(s)] for t, s in zip(traj, steps, strict=True)])
+    return np.stack([demos.position_at(int(t), int(s)) for t, s in zip(traj, steps, strict=True)])
 
 
 def _noise(shape: tuple[int, ...], generator: torch.Generator) -> torch.Tensor:
@@ -74,7 +87,7 @@ def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstratio
     """Conditional flow matching on sampled (traj, step[, formula]) rows."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
-    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device)
+    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, _shift(s, len(rows), generator))
     noise = _noise(tuple(batch["actions"].shape), generator).to(device)
     loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
     return loss, logs, len(rows)
@@ -112,7 +125,8 @@ def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s
     """Contexts ξ_{i,τ} = (o⁺_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated."""
     pos_traj, steps, formulas, neg_traj = [], [], [], []
     for pos, neg, formula in pairs:
-        for step in pair_windows(demos.steps_of(int(pos)), s.windows, generator):
+        # W_i: steps of the satisfying rollout's flight, where the two rollouts of a pair can still differ.
+        for step in pair_windows(demos.flight_steps_of(int(pos)), s.windows, generator):
             pos_traj.append(int(pos)), steps.append(step), neg_traj.append(int(neg))
             formulas.append(demos.formulas[int(formula)])
     batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)
