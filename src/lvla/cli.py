@@ -90,7 +90,7 @@ def _bench_render(args: argparse.Namespace) -> int:
     from lvla.bench.render import TARGET_SCALING, camera_fps, closed_loop_steps, stage_throughput
     from lvla.crate.generate import generate
     from lvla.crate.plan import CrateConfig
-    from lvla.sim.frames import Shard
+    from lvla.sim.frames import RenderConfig, make_shards
     from lvla.sim.model import complete_mjcf
     from lvla.sim.simulator import SimConfig
 
@@ -103,14 +103,8 @@ def _bench_render(args: argparse.Namespace) -> int:
     o = params.orchestration
     spec = CrateConfig.from_params(params.crate, params.rate_hz)
     trajectories, _ = generate(instances, spec, params.seed, runner=o.runner, workers=o.workers)
-    size = params.render.shard_size
-    shards = [
-        Shard(i, Path(f"frames-{i:04d}.parquet"), tuple(range(k, k + len(part))), tuple(t.env_id for t in part),
-              tuple(t.position for t in part), tuple(t.velocity for t in part), xml, res, params.render.stride,
-              params.sim.heading_smoothing)
-        for i, k in enumerate(range(0, len(trajectories), size))
-        for part in [trajectories[k : k + size]]
-    ]  # fmt: skip
+    shards = make_shards(Path("."), list(range(len(trajectories))), [t.env_id for t in trajectories],
+                         [t.position for t in trajectories], xml, RenderConfig.from_params(params))  # fmt: skip
     one, frames = stage_throughput(shards, 1)
     two, _ = stage_throughput(shards, 2)
     verdict = "met" if two / one >= TARGET_SCALING else "MISSED"
@@ -124,14 +118,18 @@ def _bench_render(args: argparse.Namespace) -> int:
 
 
 def _bench_policy(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
     from lvla.bench.policy import bench_policy, report
-    from lvla.models.policy import policy_config
+    from lvla.models.policy import PolicyConfig
 
     params = config.load(args.params)
+    warehouse = _scene_warehouses(params)[0]
+    base = PolicyConfig.from_params(params.policy, params.encoder.architecture, params.render.resolution,
+                                    len(params.stl.signals))  # fmt: skip
     for spec in args.variants:
-        cfg = policy_config(params.policy, params.encoder, params.render.resolution, len(params.stl.signals),
-                            spec_input=spec)  # fmt: skip
-        print(report(cfg, bench_policy(cfg, args.batch_size)))
+        cfg = replace(base, spec_input=spec)
+        print(report(cfg, bench_policy(cfg, warehouse, args.batch_size)))
     return 0
 
 
@@ -187,6 +185,93 @@ def _timings(args: argparse.Namespace) -> int:
     return 0
 
 
+# `lvla diagnose`: the artifacts it reads besides ARTIFACT_DEFAULTS, where dvc.yaml's vars.art puts them
+# (tests/diagnose/test_cli.py checks them); a checkpoint is <models>/<method>.pt, snapshots <snapshots>/<method>/.
+DIAGNOSE_DEFAULTS = {"entries": "artifacts/curate/eval_entries.parquet", "bank": "artifacts/formulas/bank.parquet",
+                     "mjcf": "artifacts/scenes/mjcf", "frames": "artifacts/render",
+                     "demos": "artifacts/curate/demos.parquet", "models": "artifacts/models",
+                     "snapshots": "artifacts/snapshots", "eval": "artifacts/eval"}  # fmt: skip
+
+
+def _diagnose(args: argparse.Namespace) -> int:
+    """`lvla diagnose policy|curve <method>`: measurement only (lvla.diagnose.run)."""
+    from lvla.diagnose.run import PARTS, DiagnosePaths, Options, diagnose_curve, diagnose_policy
+    from lvla.diagnose.settings import parse_variants
+    from lvla.evaluate.tables import rollouts_path
+
+    params = config.load(args.params)
+    if args.method not in params.train.methods:
+        raise ParamsError(f"train.methods: no method {args.method!r}; known: {sorted(params.train.methods)}")
+    paths = DiagnosePaths(Path(args.envs), Path(args.tasks), Path(args.trajectories), Path(args.entries),
+                          Path(args.bank), Path(args.mjcf), Path(args.frames), Path(args.demos),
+                          rollouts_path(Path(args.eval), args.method))  # fmt: skip
+    out = Path(args.out) if args.out else None
+    if args.what == "policy":
+        parts = tuple(p.strip() for p in args.parts.split(",") if p.strip())
+        if not set(parts) <= set(PARTS):
+            raise ParamsError(f"--parts: unknown {sorted(set(parts) - set(PARTS))}; choose from {', '.join(PARTS)}")
+        checkpoint = Path(args.checkpoint) if args.checkpoint else Path(args.models) / f"{args.method}.pt"
+        options = Options(
+            parts, parse_variants(args.variants), args.n_entries, args.openloop_frames or None, args.per_task
+        )
+        diagnose_policy(args.method, checkpoint, paths, params, options, out)
+        return 0
+    from lvla.errors import ArtifactError
+    from lvla.models.checkpoint import snapshot_paths
+    from lvla.tracking import stage_tracker
+
+    folder = Path(args.snapshots) / args.method
+    snapshots = snapshot_paths(folder)
+    if not snapshots:
+        raise ArtifactError(f"no snapshots in {folder}: stage 'train@{args.method}' writes them; run "
+                            f"`dvc repro train@{args.method}`")  # fmt: skip
+    t = params.tracking
+    logged = {"method": args.method, "entries": args.n_entries or "all", "seed": params.seed, "rate_hz": params.rate_hz,
+              "eval": params.eval.model_dump(mode="json"), "sim": params.sim.model_dump(mode="json"),
+              "monitor": {"episode_steps": params.monitor.episode_steps}}  # fmt: skip
+    with stage_tracker(f"diagnose_curve@{args.method}", logged, uri=t.uri, experiment=t.experiment,
+                       enabled=t.enabled) as tracker:  # fmt: skip
+        diagnose_curve(args.method, snapshots, paths, params, tracker, args.n_entries, out)
+    return 0
+
+
+def _add_diagnose(sub: argparse._SubParsersAction) -> None:
+    """The `diagnose` sub-commands and their options (paths default to dvc.yaml's)."""
+    what = sub.add_parser("diagnose", help="diagnostics of a trained policy (measurement only)").add_subparsers(
+        dest="what", required=True
+    )
+    policy = what.add_parser("policy", help="harness sanity, open loop, closed loop by family, grounding probe")
+    curve = what.add_parser("curve", help="closed-loop metrics of every training snapshot, logged to MLflow")
+    for p in (policy, curve):
+        p.add_argument("method", help="a method of train.methods")
+        p.add_argument("--params", default="params.yaml")
+        p.add_argument("--out", help="folder for the JSON results (default: print only)")
+        p.add_argument(
+            "--entries",
+            dest="n_entries",
+            type=int,
+            default=None,
+            metavar="N",
+            help="evaluation entries, round-robin over task families (default: all, as eval@<method>)",
+        )
+        for name, default in {**ARTIFACT_DEFAULTS, **DIAGNOSE_DEFAULTS}.items():  # --entries-file: the entries table
+            flag = "entries-file" if name == "entries" else name
+            p.add_argument(f"--{flag}", dest=name, default=default, help=f"(default: {default})")
+        p.set_defaults(func=_diagnose)
+    policy.add_argument("--checkpoint", help="diagnose this checkpoint instead of <models>/<method>.pt")
+    policy.add_argument("--parts", default="harness,openloop,closed,probe", help="comma-separated subset")
+    policy.add_argument(
+        "--variants",
+        default="",
+        help="closed-loop counterfactuals: apq=N, sigma_w=X, noise=X, "
+        "comma-separated (e.g. apq=10,apq=20,sigma_w=0,noise=0.5)",
+    )
+    policy.add_argument(
+        "--openloop-frames", type=int, default=2400, help="open-loop frames, a third per phase (0: all)"
+    )
+    policy.add_argument("--per-task", type=int, default=5, help="probe: tau = 0 frames per (warehouse, task)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="lvla", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -240,6 +325,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", help="PNG path (default tasks_env<N>.png; the report stage writes reports/figures/tasks.png)"
     )
     tasks.set_defaults(func=_figure_tasks)
+
+    _add_diagnose(sub)
 
     timings = sub.add_parser("timings", help="per-stage wall times of the latest MLflow runs (reports/timings.md)")
     timings.add_argument("--params", default="params.yaml")
