@@ -16,11 +16,6 @@ def box_depth(points: np.ndarray, box: np.ndarray) -> np.ndarray:
     return np.minimum(points - box[0], box[1] - points).min(axis=-1)
 
 
-def held(positions: np.ndarray, n: int) -> np.ndarray:
-    """(n, 3): the positions, their last sample held (the episode a demonstration's commands fly)."""
-    return positions[np.minimum(np.arange(n), len(positions) - 1)]
-
-
 def visit_steps(positions: np.ndarray, targets: np.ndarray) -> list[int]:
     """The sample at which each target (k, 2, 3) is entered, in order, after the previous visit; stops at the
     first target never entered (``lvla.evaluate.metrics.ordered_visits`` is ``len(...) == k``)."""

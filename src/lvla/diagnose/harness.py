@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from lvla.diagnose.geometry import held, visit_depths
+from lvla.diagnose.geometry import visit_depths
 from lvla.diagnose.inputs import Demo, Inputs
 from lvla.diagnose.settings import DiagnoseConfig
 from lvla.diagnose.summary import pct, progress, stats
@@ -22,6 +22,7 @@ from lvla.diagnose.tracing import TracingSimulator
 from lvla.evaluate.metrics import ordered_visits
 from lvla.evaluate.rollout import EvalConfig
 from lvla.seeds import derive_seed
+from lvla.sim.frames import held
 
 
 def replay(xml: str, demos: list[Demo], s: EvalConfig, seeds: list[int]) -> list[dict]:

@@ -13,10 +13,11 @@ from collections import Counter
 
 import numpy as np
 
-from lvla.diagnose.geometry import box_distance, held, visit_steps
+from lvla.diagnose.geometry import box_distance, visit_steps
 from lvla.diagnose.inputs import Demo
 from lvla.diagnose.summary import pct, stats
 from lvla.scenes.tasks import FAMILIES
+from lvla.sim.frames import held
 
 BIN = 10  # steps per speed bin
 
