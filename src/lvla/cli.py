@@ -191,6 +191,7 @@ DIAGNOSE_DEFAULTS = {"entries": "artifacts/curate/eval_entries.parquet", "bank":
                      "mjcf": "artifacts/scenes/mjcf", "frames": "artifacts/render",
                      "demos": "artifacts/curate/demos.parquet", "models": "artifacts/models",
                      "snapshots": "artifacts/snapshots", "eval": "artifacts/eval"}  # fmt: skip
+SUPERVISION_PAIRS = "artifacts/curate/pairs.parquet"
 
 
 def _diagnose(args: argparse.Namespace) -> int:
@@ -270,6 +271,40 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
         "--openloop-frames", type=int, default=2400, help="open-loop frames, a third per phase (0: all)"
     )
     policy.add_argument("--per-task", type=int, default=5, help="probe: tau = 0 frames per (warehouse, task)")
+    data = what.add_parser("supervision", help="post-training data alone: preference-pair scale, formula R² in D⁺")
+    data.add_argument("--params", default="params.yaml")
+    data.add_argument("--out", help="folder for supervision.json (default: print only)")
+    for name, default in {
+        "trajectories": ARTIFACT_DEFAULTS["trajectories"],
+        "demos": DIAGNOSE_DEFAULTS["demos"],
+        "pairs": SUPERVISION_PAIRS,
+        "checkpoint": f"{DIAGNOSE_DEFAULTS['models']}/base.pt",
+    }.items():
+        data.add_argument(f"--{name}", default=default, help=f"(default: {default})")
+    data.set_defaults(func=_supervision)
+
+
+def _supervision(args: argparse.Namespace) -> int:
+    """`lvla diagnose supervision`: pair scale and formula information in the curated data."""
+    from lvla.artifacts import read_table, write_json
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+    from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
+    from lvla.diagnose.supervision import supervision, supervision_lines
+    from lvla.models.checkpoint import load_policy
+
+    params = config.load(args.params)
+    policy, normalizer, _ = load_policy(Path(args.checkpoint), "train@base")  # its normaliser: every method's
+    table = read_table(Path(args.trajectories), TRAJECTORIES_SCHEMA, "crate")
+    positions = dict(zip(table.column("traj_id").to_pylist(), column_arrays(table, "position"), strict=True))
+    pairs = read_table(Path(args.pairs), PAIRS_SCHEMA, "curate").select(["pos_traj_id", "neg_traj_id"]).to_pylist()
+    d_plus = read_table(Path(args.demos), DEMOS_SCHEMA, "curate").to_pylist()
+    result = supervision([(r["pos_traj_id"], r["neg_traj_id"]) for r in pairs], d_plus, positions,
+                         params.render.stride, policy.cfg.chunk, np.asarray(normalizer.action_mean),
+                         np.asarray(normalizer.action_std), params.seed)  # fmt: skip
+    print("\n".join(supervision_lines(result)))
+    if args.out:
+        write_json(result, Path(args.out) / "supervision.json")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -13,10 +13,10 @@ import yaml
 
 from lvla import config
 from lvla.artifacts import write_parquet
-from lvla.cli import ARTIFACT_DEFAULTS, DIAGNOSE_DEFAULTS, main
+from lvla.cli import ARTIFACT_DEFAULTS, DIAGNOSE_DEFAULTS, SUPERVISION_PAIRS, main
 from lvla.crate.model import Trajectory
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_table
-from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA
+from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA, PAIRS_SCHEMA
 from lvla.diagnose.inputs import formulas_by_trajectory
 from lvla.evaluate.entries import read_entries
 from lvla.evaluate.rollout import EvalConfig, rollout_warehouse
@@ -45,6 +45,7 @@ OVERLAY = {"render": {"resolution": 16}, "eval": {"actions_per_query": 5}, "moni
 def test_diagnose_defaults_are_where_dvc_yaml_puts_them():
     paths = yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"][0]["art"]
     assert all(paths[name] == default for name, default in DIAGNOSE_DEFAULTS.items())
+    assert paths["pairs"] == SUPERVISION_PAIRS
     assert not set(DIAGNOSE_DEFAULTS) & set(ARTIFACT_DEFAULTS)
 
 
@@ -110,6 +111,28 @@ def _args(art: dict[str, Path], tmp: Path) -> list[str]:
     flags = {name: "entries-file" if name == "entries" else name for name in art}
     return [*(x for name, path in art.items() for x in (f"--{flags[name]}", str(path))), "--params",
             str(tmp / "params.yaml")]  # fmt: skip
+
+
+def test_diagnose_supervision_measures_the_curated_data(tmp_path, capsys):
+    art = _artifacts(tmp_path)
+    pairs = tmp_path / SUPERVISION_PAIRS
+    write_parquet(pa.table({"pair_id": [0], "pos_traj_id": [0], "neg_traj_id": [1], "formula_id": [0], "group_id": [0],
+                            "env_id": [0], "task_id": [0], "start_distance": [0.1]}), pairs, PAIRS_SCHEMA)  # fmt: skip
+    paths = {
+        "trajectories": art["trajectories"],
+        "demos": art["demos"],
+        "pairs": pairs,
+        "checkpoint": art["models"] / "base.pt",
+        "params": tmp_path / "params.yaml",
+        "out": tmp_path / "out",
+    }
+    assert main(["diagnose", "supervision", *(x for k, v in paths.items() for x in (f"--{k}", str(v)))]) == 0
+    printed = capsys.readouterr().out
+    assert "preference pairs P: 1 pairs, 2 (pair, window) chunks" in printed and "formula R²" in printed
+    result = json.loads((tmp_path / "out" / "supervision.json").read_text())
+    # the satisfying demonstration flies 20 samples: windows at steps 0 and 10 (render.stride); D⁺ has three rows
+    # at step 0 of group 0, with formulas 1 and 0: one context.
+    assert result["windows"] == 2 and result["d_plus"]["samples"] == 3 and result["d_plus"]["contexts"] == 1
 
 
 def test_diagnose_policy_and_curve_end_to_end(tmp_path, capsys):

@@ -1,0 +1,138 @@
+"""What post-training's data can teach, measured on the data alone (no trained policy).
+
+* **Preference-pair scale** (Stage 2): for every pair (p⁺, p⁻) of P and every window τ of the satisfying flight,
+  the chunks a⁺ and a⁻ both as offsets from p⁺_τ (the shared context ξ_{i,τ}), standardised by the base's
+  normaliser (per chunk index k). ``rms`` is the root mean square over (k, axis) in those σ units: a chunk of
+  the demonstrations has rms ≈ 1; a⁻ far above that is outside anything the policy was trained on, and its
+  flow-matching loss ℓ⁻ (and its gradient) dwarfs ℓ⁺. ``gap`` is ‖p⁻_τ − p⁺_τ‖ in metres.
+* **Formula information in D⁺** (STL-SFT): D⁺ labels each satisfying rollout's chunks with every formula it
+  satisfies, so φ can change the label only by changing *which* rollouts of a context are labels. Per context
+  (comparable group g, step τ) the chunk offsets' variance splits into a between-formula part (the means per φ
+  around the context mean) and the rest; R² = between / total is the share of the label a policy could
+  predict from φ. With few rollouts per formula R² is biased upwards, so it is printed beside the same
+  statistic with the formulas shuffled within each context (seeded): the gap between them is the information.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from lvla.seeds import rng_for
+
+QUANTILES = (0.5, 0.9, 0.99)
+
+
+def standardised_rms(chunks: np.ndarray, origins: np.ndarray, mean: np.ndarray, std: np.ndarray) -> np.ndarray:
+    """(B,): RMS over (k, axis) of (chunk − origin − mean) / std, chunks (B, K, 3), origins (B, 3)."""
+    z = (chunks - origins[:, None] - mean) / std
+    return np.sqrt((z**2).mean(axis=(1, 2)))
+
+
+def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequence[int]], position_at, chunk_at,
+               mean: np.ndarray, std: np.ndarray) -> dict[str, np.ndarray]:  # fmt: skip
+    """Per (pair, window τ): rms of a⁺ and of a⁻ (both offsets from p⁺_τ, in σ units) and ‖p⁻_τ − p⁺_τ‖ (m).
+
+    ``position_at(traj, step)`` (3,) and ``chunk_at(traj, step)`` (K, 3) are the demonstrations' (held past
+    their end), ``flight_steps[traj]`` the satisfying rollout's window candidates W_i.
+    """
+    pos, neg, origin, other = [], [], [], []
+    for p, n in pairs:
+        for step in flight_steps[p]:
+            pos.append(chunk_at(p, step)), neg.append(chunk_at(n, step))
+            origin.append(position_at(p, step)), other.append(position_at(n, step))
+    pos, neg, origin, other = (np.asarray(a, dtype=float) for a in (pos, neg, origin, other))
+    return {"rms_pos": standardised_rms(pos, origin, mean, std), "rms_neg": standardised_rms(neg, origin, mean, std),
+            "gap": np.linalg.norm(other - origin, axis=1)}  # fmt: skip
+
+
+def formula_r2(samples: Sequence[tuple[int, int, int, np.ndarray]]) -> tuple[float, int]:
+    """R² of the formula in the labels: Σ_c Σ_φ n_cφ ‖ā_cφ − ā_c‖² / Σ_c Σ_i ‖a_i − ā_c‖² over contexts c with
+    at least two formulas; ``samples`` are (context, formula, sample id, offset chunk (K, 3)) rows. Returns
+    (R², number of contexts counted); contexts without spread count for neither sum."""
+    by_context: dict[int, list[tuple[int, np.ndarray]]] = {}
+    for context, formula, _, chunk in samples:
+        by_context.setdefault(context, []).append((formula, np.asarray(chunk, dtype=float).ravel()))
+    between = total = 0.0
+    counted = 0
+    for rows in by_context.values():
+        formulas = np.array([f for f, _ in rows])
+        if len(set(formulas.tolist())) < 2:
+            continue
+        x = np.stack([c for _, c in rows])
+        centre = x.mean(axis=0)
+        spread = float(((x - centre) ** 2).sum())
+        if spread == 0.0:
+            continue
+        for f in set(formulas.tolist()):
+            part = x[formulas == f]
+            between += len(part) * float(((part.mean(axis=0) - centre) ** 2).sum())
+        total += spread
+        counted += 1
+    return (between / total if total else float("nan")), counted
+
+
+def shuffled_within_contexts(samples: Sequence[tuple[int, int, int, np.ndarray]],
+                             seed: int) -> list[tuple[int, int, int, np.ndarray]]:  # fmt: skip
+    """``samples`` with the formula labels permuted within each context (the no-information baseline of R²)."""
+    out = list(samples)
+    by_context: dict[int, list[int]] = {}
+    for i, (context, *_rest) in enumerate(samples):
+        by_context.setdefault(context, []).append(i)
+    for context, rows in sorted(by_context.items()):
+        labels = [samples[i][1] for i in rows]
+        perm = rng_for(seed, "diagnose", "shuffle", context).permutation(len(rows))
+        for i, j in zip(rows, perm, strict=True):
+            c, _, sid, chunk = samples[i]
+            out[i] = (c, labels[int(j)], sid, chunk)
+    return out
+
+
+def quantiles(values: np.ndarray) -> dict[str, float]:
+    """Median, 90th and 99th percentiles and the maximum."""
+    values = np.asarray(values, dtype=float)
+    out = {f"q{int(q * 100)}": float(np.quantile(values, q)) for q in QUANTILES}
+    return out | {"max": float(values.max())}
+
+
+def d_plus_samples(rows: Iterable[Mapping], offset_at) -> list[tuple[int, int, int, np.ndarray]]:
+    """(context, formula, trajectory, offset chunk) for every D⁺ row and window start; a context is one
+    comparable group at one step (the same start neighbourhood, task and time: what the policy is shown)."""
+    return [(int(r["group_id"]) * 100_000 + int(s), int(r["formula_id"]), int(r["traj_id"]),
+             offset_at(int(r["traj_id"]), int(s))) for r in rows for s in r["window_starts"]]  # fmt: skip
+
+
+def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], positions: Mapping[int, np.ndarray],
+                stride: int, chunk: int, mean: np.ndarray, std: np.ndarray, seed: int) -> dict:  # fmt: skip
+    """Both measurements on the curated data: pair scale over every (pair, flight step at ``stride``), and the
+    formula's R² in D⁺ beside its shuffled baseline."""
+    from lvla.sim.frames import held
+
+    position_at = lambda t, s: held(positions[t], s + 1)[s]  # noqa: E731
+    chunk_at = lambda t, s: held(positions[t], s + 1 + chunk)[s + 1 :]  # noqa: E731
+    flight = {t: list(range(0, len(p), stride)) for t, p in positions.items()}
+    scale = pair_scale(pairs, flight, position_at, chunk_at, mean, std)
+    samples = d_plus_samples(d_plus, lambda t, s: chunk_at(t, s) - position_at(t, s))
+    r2, contexts = formula_r2(samples)
+    shuffled, _ = formula_r2(shuffled_within_contexts(samples, seed))
+    return {
+        "pairs": len(pairs),
+        "windows": len(scale["gap"]),
+        **{k: quantiles(v) for k, v in scale.items()},
+        "neg_beyond_5_sigma": float((scale["rms_neg"] > 5).mean()),
+        "d_plus": {"samples": len(samples), "contexts": contexts, "formula_r2": r2, "shuffled_r2": shuffled},
+    }
+
+
+def supervision_lines(s: dict) -> list[str]:
+    """The printout of :func:`supervision`."""
+    q = lambda d: f"median {d['q50']:.2f}, q90 {d['q90']:.2f}, q99 {d['q99']:.2f}, max {d['max']:.2f}"  # noqa: E731
+    d = s["d_plus"]
+    return [f"preference pairs P: {s['pairs']} pairs, {s['windows']} (pair, window) chunks",
+            f"  a⁺ rms (σ units, offset from p⁺_τ): {q(s['rms_pos'])}",
+            f"  a⁻ rms (σ units, offset from p⁺_τ): {q(s['rms_neg'])}; beyond 5σ: {100 * s['neg_beyond_5_sigma']:.1f}%",
+            f"  ‖p⁻_τ − p⁺_τ‖ (m): {q(s['gap'])}",
+            f"D⁺: {d['samples']} (rollout, formula, window) samples, {d['contexts']} contexts with ≥ 2 formulas",
+            f"  formula R² of the chunk labels: {d['formula_r2']:.3f} (formulas shuffled within contexts: "
+            f"{d['shuffled_r2']:.3f})"]  # fmt: skip
