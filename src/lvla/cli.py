@@ -299,8 +299,7 @@ def _supervision(args: argparse.Namespace) -> int:
     pairs = read_table(Path(args.pairs), PAIRS_SCHEMA, "curate").select(["pos_traj_id", "neg_traj_id"]).to_pylist()
     d_plus = read_table(Path(args.demos), DEMOS_SCHEMA, "curate").to_pylist()
     result = supervision([(r["pos_traj_id"], r["neg_traj_id"]) for r in pairs], d_plus, positions,
-                         params.render.stride, policy.cfg.chunk, np.asarray(normalizer.action_mean),
-                         np.asarray(normalizer.action_std), params.seed)  # fmt: skip
+                         params.render.stride, policy.cfg.chunk, normalizer, params.seed)  # fmt: skip
     print("\n".join(supervision_lines(result)))
     if args.out:
         write_json(result, Path(args.out) / "supervision.json")

@@ -19,19 +19,21 @@ from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from lvla.models.processor import Normalizer
 from lvla.seeds import rng_for
 
 QUANTILES = (0.5, 0.9, 0.99)
 
 
-def standardised_rms(chunks: np.ndarray, origins: np.ndarray, mean: np.ndarray, std: np.ndarray) -> np.ndarray:
-    """(B,): RMS over (k, axis) of (chunk − origin − mean) / std, chunks (B, K, 3), origins (B, 3)."""
-    z = (chunks - origins[:, None] - mean) / std
+def standardised_rms(chunks: np.ndarray, origins: np.ndarray, normalizer: Normalizer) -> np.ndarray:
+    """(B,): RMS over (k, axis) of the chunks (B, K, 3) as the policy is trained on them: offsets from
+    ``origins`` (B, 3), standardised by ``normalizer``."""
+    z = normalizer.actions(chunks, origins).double().numpy()
     return np.sqrt((z**2).mean(axis=(1, 2)))
 
 
 def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequence[int]], position_at, chunk_at,
-               mean: np.ndarray, std: np.ndarray) -> dict[str, np.ndarray]:  # fmt: skip
+               normalizer: Normalizer) -> dict[str, np.ndarray]:  # fmt: skip
     """Per (pair, window τ): rms of a⁺ and of a⁻ (both offsets from p⁺_τ, in σ units) and ‖p⁻_τ − p⁺_τ‖ (m).
 
     ``position_at(traj, step)`` (3,) and ``chunk_at(traj, step)`` (K, 3) are the demonstrations' (held past
@@ -43,16 +45,19 @@ def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequ
             pos.append(chunk_at(p, step)), neg.append(chunk_at(n, step))
             origin.append(position_at(p, step)), other.append(position_at(n, step))
     pos, neg, origin, other = (np.asarray(a, dtype=float) for a in (pos, neg, origin, other))
-    return {"rms_pos": standardised_rms(pos, origin, mean, std), "rms_neg": standardised_rms(neg, origin, mean, std),
+    return {"rms_pos": standardised_rms(pos, origin, normalizer), "rms_neg": standardised_rms(neg, origin, normalizer),
             "gap": np.linalg.norm(other - origin, axis=1)}  # fmt: skip
 
 
-def formula_r2(samples: Sequence[tuple[int, int, int, np.ndarray]]) -> tuple[float, int]:
+Sample = tuple[tuple[int, int], int, np.ndarray]  # (context (group, step), formula id, offset chunk (K, 3))
+
+
+def formula_r2(samples: Sequence[Sample]) -> tuple[float, int]:
     """R² of the formula in the labels: Σ_c Σ_φ n_cφ ‖ā_cφ − ā_c‖² / Σ_c Σ_i ‖a_i − ā_c‖² over contexts c with
-    at least two formulas; ``samples`` are (context, formula, sample id, offset chunk (K, 3)) rows. Returns
-    (R², number of contexts counted); contexts without spread count for neither sum."""
-    by_context: dict[int, list[tuple[int, np.ndarray]]] = {}
-    for context, formula, _, chunk in samples:
+    at least two formulas. Returns (R², number of contexts counted); contexts without spread count for neither
+    sum."""
+    by_context: dict[tuple[int, int], list[tuple[int, np.ndarray]]] = {}
+    for context, formula, chunk in samples:
         by_context.setdefault(context, []).append((formula, np.asarray(chunk, dtype=float).ravel()))
     between = total = 0.0
     counted = 0
@@ -73,19 +78,17 @@ def formula_r2(samples: Sequence[tuple[int, int, int, np.ndarray]]) -> tuple[flo
     return (between / total if total else float("nan")), counted
 
 
-def shuffled_within_contexts(samples: Sequence[tuple[int, int, int, np.ndarray]],
-                             seed: int) -> list[tuple[int, int, int, np.ndarray]]:  # fmt: skip
+def shuffled_within_contexts(samples: Sequence[Sample], seed: int) -> list[Sample]:
     """``samples`` with the formula labels permuted within each context (the no-information baseline of R²)."""
     out = list(samples)
-    by_context: dict[int, list[int]] = {}
-    for i, (context, *_rest) in enumerate(samples):
+    by_context: dict[tuple[int, int], list[int]] = {}
+    for i, (context, _, _) in enumerate(samples):
         by_context.setdefault(context, []).append(i)
     for context, rows in sorted(by_context.items()):
         labels = [samples[i][1] for i in rows]
-        perm = rng_for(seed, "diagnose", "shuffle", context).permutation(len(rows))
+        perm = rng_for(seed, "diagnose", "shuffle", *context).permutation(len(rows))
         for i, j in zip(rows, perm, strict=True):
-            c, _, sid, chunk = samples[i]
-            out[i] = (c, labels[int(j)], sid, chunk)
+            out[i] = (samples[i][0], labels[int(j)], samples[i][2])
     return out
 
 
@@ -96,23 +99,23 @@ def quantiles(values: np.ndarray) -> dict[str, float]:
     return out | {"max": float(values.max())}
 
 
-def d_plus_samples(rows: Iterable[Mapping], offset_at) -> list[tuple[int, int, int, np.ndarray]]:
-    """(context, formula, trajectory, offset chunk) for every D⁺ row and window start; a context is one
-    comparable group at one step (the same start neighbourhood, task and time: what the policy is shown)."""
-    return [(int(r["group_id"]) * 100_000 + int(s), int(r["formula_id"]), int(r["traj_id"]),
-             offset_at(int(r["traj_id"]), int(s))) for r in rows for s in r["window_starts"]]  # fmt: skip
+def d_plus_samples(rows: Iterable[Mapping], offset_at) -> list[Sample]:
+    """One sample per D⁺ row and window start; its context is one comparable group at one step (the same start
+    neighbourhood, task and time: what the policy is shown)."""
+    return [((int(r["group_id"]), int(s)), int(r["formula_id"]), offset_at(int(r["traj_id"]), int(s)))
+            for r in rows for s in r["window_starts"]]  # fmt: skip
 
 
 def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], positions: Mapping[int, np.ndarray],
-                stride: int, chunk: int, mean: np.ndarray, std: np.ndarray, seed: int) -> dict:  # fmt: skip
+                stride: int, chunk: int, normalizer: Normalizer, seed: int) -> dict:  # fmt: skip
     """Both measurements on the curated data: pair scale over every (pair, flight step at ``stride``), and the
     formula's R² in D⁺ beside its shuffled baseline."""
     from lvla.sim.frames import held
 
     position_at = lambda t, s: held(positions[t], s + 1)[s]  # noqa: E731
     chunk_at = lambda t, s: held(positions[t], s + 1 + chunk)[s + 1 :]  # noqa: E731
-    flight = {t: list(range(0, len(p), stride)) for t, p in positions.items()}
-    scale = pair_scale(pairs, flight, position_at, chunk_at, mean, std)
+    flight = {t: list(range(0, len(p), stride)) for t, p in positions.items()}  # render's flight frames
+    scale = pair_scale(pairs, flight, position_at, chunk_at, normalizer)
     samples = d_plus_samples(d_plus, lambda t, s: chunk_at(t, s) - position_at(t, s))
     r2, contexts = formula_r2(samples)
     shuffled, _ = formula_r2(shuffled_within_contexts(samples, seed))
