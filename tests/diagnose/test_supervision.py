@@ -7,11 +7,13 @@ import pytest
 
 from lvla.diagnose.supervision import (
     formula_r2,
+    gap_table,
     pair_scale,
     quantiles,
     shuffled_within_contexts,
     standardised_rms,
     supervision,
+    within_gap,
 )
 from lvla.models.processor import Normalizer
 
@@ -66,3 +68,13 @@ def test_supervision_counts_every_window_and_d_plus_sample():
     assert out["windows"] == 4 and out["d_plus"]["samples"] == 3 and out["d_plus"]["contexts"] == 1
     assert out["d_plus"]["formula_r2"] == pytest.approx(1.0)  # one rollout per formula: R² is 1 (hence the baseline)
     assert quantiles(np.arange(101.0)) == {"q50": 50.0, "q90": 90.0, "q99": 99.0, "max": 100.0}
+
+
+def test_window_gap_keeps_near_windows_or_each_pairs_closest():
+    gap = np.array([0.1, 0.9, 2.0, 1.5, 3.0])
+    pair = np.array([0, 0, 0, 1, 1])  # pair 1 has no window within 0.5 m: its closest (1.5 m) stays
+    assert within_gap(gap, pair, 0.5).tolist() == [True, False, False, True, False]
+    scale = {"gap": gap, "pair": pair, "rms_neg": np.array([1.0, 2.0, 9.0, 6.0, 12.0])}
+    (row,) = gap_table(scale, [0.5])
+    assert (row["windows_kept"], row["pairs_within"]) == (pytest.approx(0.4), 0.5)
+    assert (row["neg_q50"], row["neg_beyond_5_sigma"]) == (pytest.approx(3.5), 0.5)  # a⁻ rms 1 and 6 kept

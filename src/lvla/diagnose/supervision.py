@@ -23,6 +23,7 @@ from lvla.models.processor import Normalizer
 from lvla.seeds import rng_for
 
 QUANTILES = (0.5, 0.9, 0.99)
+WINDOW_GAPS = (0.25, 0.5, 1.0, 2.0)  # m: candidate values of train.objectives.ipo.window_gap
 
 
 def standardised_rms(chunks: np.ndarray, origins: np.ndarray, normalizer: Normalizer) -> np.ndarray:
@@ -39,14 +40,40 @@ def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequ
     ``position_at(traj, step)`` (3,) and ``chunk_at(traj, step)`` (K, 3) are the demonstrations' (held past
     their end), ``flight_steps[traj]`` the satisfying rollout's window candidates W_i.
     """
-    pos, neg, origin, other = [], [], [], []
-    for p, n in pairs:
+    pos, neg, origin, other, index = [], [], [], [], []
+    for i, (p, n) in enumerate(pairs):
         for step in flight_steps[p]:
             pos.append(chunk_at(p, step)), neg.append(chunk_at(n, step))
-            origin.append(position_at(p, step)), other.append(position_at(n, step))
+            origin.append(position_at(p, step)), other.append(position_at(n, step)), index.append(i)
     pos, neg, origin, other = (np.asarray(a, dtype=float) for a in (pos, neg, origin, other))
     return {"rms_pos": standardised_rms(pos, origin, normalizer), "rms_neg": standardised_rms(neg, origin, normalizer),
-            "gap": np.linalg.norm(other - origin, axis=1)}  # fmt: skip
+            "gap": np.linalg.norm(other - origin, axis=1), "pair": np.asarray(index, dtype=int)}  # fmt: skip
+
+
+def within_gap(gap: np.ndarray, pair: np.ndarray, max_gap: float) -> np.ndarray:
+    """(W,) bool: the windows ``train.objectives.ipo.window_gap = max_gap`` leaves as W_i candidates (as
+    lvla.train.data.Demonstrations.comparable_steps): those within ``max_gap``, or a pair's closest if none is."""
+    keep = gap <= max_gap
+    for i in np.unique(pair[~keep]):
+        rows = np.flatnonzero(pair == i)
+        if not keep[rows].any():
+            keep[rows[np.argmin(gap[rows])]] = True
+    return keep
+
+
+def gap_table(scale: Mapping[str, np.ndarray], gaps: Sequence[float]) -> list[dict[str, float]]:
+    """Per ``window_gap`` G: the share of windows kept, the share of pairs with a window within G, and a⁻'s scale
+    on the kept windows (what Stage 2 would be trained on)."""
+    rows = []
+    for g in gaps:
+        keep = within_gap(scale["gap"], scale["pair"], g)
+        near = np.unique(scale["pair"][scale["gap"] <= g])
+        neg = scale["rms_neg"][keep]
+        pairs = len(near) / len(np.unique(scale["pair"]))
+        rows.append({"window_gap": g, "windows_kept": float(keep.mean()), "pairs_within": pairs,
+                     "neg_q50": float(np.median(neg)), "neg_q99": float(np.quantile(neg, 0.99)),
+                     "neg_beyond_5_sigma": float((neg > 5).mean())})  # fmt: skip
+    return rows
 
 
 Sample = tuple[tuple[int, int], int, np.ndarray]  # (context (group, step), formula id, offset chunk (K, 3))
@@ -122,8 +149,9 @@ def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], pos
     return {
         "pairs": len(pairs),
         "windows": len(scale["gap"]),
-        **{k: quantiles(v) for k, v in scale.items()},
+        **{k: quantiles(scale[k]) for k in ("rms_pos", "rms_neg", "gap")},
         "neg_beyond_5_sigma": float((scale["rms_neg"] > 5).mean()),
+        "by_window_gap": gap_table(scale, WINDOW_GAPS),
         "d_plus": {"samples": len(samples), "contexts": contexts, "formula_r2": r2, "shuffled_r2": shuffled},
     }
 
@@ -136,6 +164,9 @@ def supervision_lines(s: dict) -> list[str]:
             f"  a⁺ rms (σ units, offset from p⁺_τ): {q(s['rms_pos'])}",
             f"  a⁻ rms (σ units, offset from p⁺_τ): {q(s['rms_neg'])}; beyond 5σ: {100 * s['neg_beyond_5_sigma']:.1f}%",
             f"  ‖p⁻_τ − p⁺_τ‖ (m): {q(s['gap'])}",
+            *(f"  window_gap {r['window_gap']:g} m: {100 * r['windows_kept']:.1f}% of windows kept, "
+              f"{100 * r['pairs_within']:.1f}% of pairs with one within; a⁻ rms median {r['neg_q50']:.2f}, "
+              f"q99 {r['neg_q99']:.2f}, beyond 5σ {100 * r['neg_beyond_5_sigma']:.1f}%" for r in s["by_window_gap"]),
             f"D⁺: {d['samples']} (rollout, formula, window) samples, {d['contexts']} contexts with ≥ 2 formulas",
             f"  formula R² of the chunk labels: {d['formula_r2']:.3f} (formulas shuffled within contexts: "
             f"{d['shuffled_r2']:.3f})"]  # fmt: skip
