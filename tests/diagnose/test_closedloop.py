@@ -104,6 +104,10 @@ def test_outcomes_per_rollout_and_by_family():
         0.0,
     )
     assert s["all"]["first_target_reach"] == pytest.approx(66.67) and "reverse_two" not in s
+    rows[2]["split"] = "unseen_param"
+    s = by_family(rows)
+    assert (s["split_seen"]["rollouts"], s["split_seen"]["nl_task"]) == (2, 50.0)
+    assert (s["split_unseen_param"]["rollouts"], s["split_unseen_param"]["nl_task"]) == (1, 0.0)
 
 
 def test_demo_reference_and_speed_bins():

@@ -103,12 +103,15 @@ def block(rows: list[dict]) -> dict:
 
 
 def by_family(rows: list[dict], reference: dict | None = None) -> dict:
-    """``all`` and one block per task family present, with the demonstrations' speed bins and first-visit step."""
+    """``all``, one block per task family present (with the demonstrations' speed bins and first-visit step)
+    and one per evaluation split (``split_<name>``: the Seen split's is the one to choose settings on)."""
     out = {"all": block(rows)}
     for family in FAMILIES:
         part = [r for r in rows if r["family"] == family]
         if part:
             out[family] = block(part)
+    for split in sorted({r["split"] for r in rows}):
+        out[f"split_{split}"] = block([r for r in rows if r["split"] == split])
     for family, b in out.items():
         if reference is not None and family in reference["mean_cmd_speed"]:
             b["demo_mean_cmd_speed_mps"] = reference["mean_cmd_speed"][family]
