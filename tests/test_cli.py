@@ -52,3 +52,20 @@ def test_artifact_defaults_are_where_dvc_yaml_puts_them():
 
     paths = yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"][0]["art"]
     assert all(paths[name] == default for name, default in ARTIFACT_DEFAULTS.items())
+
+
+def test_sweep_prints_and_writes_the_table_from_saved_dvc_json(tmp_path, capsys):
+    import json
+
+    seen = {k: 50.0 for k in ("stl_sat", "nl_task", "collision")} | {
+        f"{k}_ci": [45.0, 55.0] for k in ("stl_sat", "nl_task", "collision")
+    }
+    state = {"rev": "0123456789", "name": None, "data": {"params": {"params.yaml": {"data": {"seed": 0}}},
+             "metrics": {"reports/metrics/logic_vla.json": {"data": {"seen": seen}}}}}  # fmt: skip
+    shown = tmp_path / "exps.json"
+    shown.write_text(json.dumps([state]))
+    assert main(["sweep", "logic_vla", "--json", str(shown), "--out", str(tmp_path / "t.md")]) == 0
+    assert "| 0123456 (baseline) | (the default) | – | 50.0 [45.0, 55.0]" in capsys.readouterr().out
+    assert (tmp_path / "t.md").read_text().startswith("| experiment |")
+    assert main(["sweep", "stl_sft", "--json", str(shown)]) == 2
+    assert "no finished experiment evaluated 'stl_sft'" in capsys.readouterr().err

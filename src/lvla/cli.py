@@ -185,6 +185,30 @@ def _timings(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    """A method's sweep table (Seen only) from `dvc exp show --json` (run here unless ``--json`` names its output)."""
+    import json
+    import subprocess
+
+    from lvla.artifacts import atomic_path
+    from lvla.report.sweep import rows_from_experiments, sweep_markdown
+
+    if args.json:
+        text = Path(args.json).read_text()
+    else:
+        text = subprocess.run(["dvc", "exp", "show", "--json"], check=True, capture_output=True, text=True).stdout
+    rows = rows_from_experiments(json.loads(text), args.method)
+    if not rows:
+        raise LvlaError(f"sweep: no finished experiment evaluated {args.method!r}; run `dvc exp run --queue -S …` "
+                        "and `dvc queue start`, then `dvc exp show` lists them")  # fmt: skip
+    table = sweep_markdown(rows)
+    print(table, end="")
+    if args.out:
+        with atomic_path(Path(args.out)) as tmp:
+            tmp.write_text(table)
+    return 0
+
+
 # `lvla diagnose`: the artifacts it reads besides ARTIFACT_DEFAULTS, where dvc.yaml's vars.art puts them
 # (tests/diagnose/test_cli.py checks them); a checkpoint is <models>/<method>.pt, snapshots <snapshots>/<method>/.
 DIAGNOSE_DEFAULTS = {"entries": "artifacts/curate/eval_entries.parquet", "bank": "artifacts/formulas/bank.parquet",
@@ -361,6 +385,12 @@ def build_parser() -> argparse.ArgumentParser:
     tasks.set_defaults(func=_figure_tasks)
 
     _add_diagnose(sub)
+
+    sweep = sub.add_parser("sweep", help="a method's sweep table on the Seen split from `dvc exp show --json`")
+    sweep.add_argument("method", help="a key of train.methods, e.g. logic_vla")
+    sweep.add_argument("--json", help="saved output of `dvc exp show --json` (default: run it here)")
+    sweep.add_argument("--out", help="also write the Markdown table to this file")
+    sweep.set_defaults(func=_sweep)
 
     timings = sub.add_parser("timings", help="per-stage wall times of the latest MLflow runs (reports/timings.md)")
     timings.add_argument("--params", default="params.yaml")
