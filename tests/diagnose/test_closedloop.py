@@ -16,6 +16,7 @@ from lvla.evaluate.tables import rollouts_table
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.sim.model import complete_mjcf
+from lvla.stl.robustness import robustness
 from tests.diagnose.helpers import CFG, GOAL, PAD, inputs, settings, straight
 from tests.sim.scenes import one_box
 from tests.train.toy import NORM
@@ -57,6 +58,8 @@ def test_variants_change_one_thing(policy):
     (calm,) = closed_loop(*policy, ins, ins.entries, cfg, Variant("sigma_w=0", sigma_w=0.0))
     (short,) = closed_loop(*policy, ins, ins.entries, cfg, Variant("apq=2", actions_per_query=2))
     assert base[0]["family"] == "reach" and base[0]["env_id"] == 0
+    own = robustness([base[0]["formula"]], base[0]["trajectory"][None], cfg.signals)[0, 0]
+    assert base[0]["rho"] == pytest.approx(float(own))
     assert not np.array_equal(still["trajectory"], base[0]["trajectory"])
     assert not np.array_equal(calm["trajectory"], base[0]["trajectory"])  # the disturbance is gone
     assert Variant("sigma_w=0", sigma_w=0.0).settings(cfg.eval, CFG.chunk).sim.sigma_w == 0.0
@@ -70,7 +73,8 @@ def test_variants_change_one_thing(policy):
         Variant("apq=99", actions_per_query=99).settings(cfg.eval, CFG.chunk)
 
 
-def _record(family: str, task_id: int, trajectory: np.ndarray, targets: np.ndarray, hit: int = -1) -> dict:
+def _record(family: str, task_id: int, trajectory: np.ndarray, targets: np.ndarray, hit: int = -1,
+            rho: float = 0.5) -> dict:  # fmt: skip
     n = len(trajectory) - 1
     flags = np.zeros(n, dtype=bool)
     touched = [()] * n
@@ -79,14 +83,14 @@ def _record(family: str, task_id: int, trajectory: np.ndarray, targets: np.ndarr
         touched = [() if i < hit else ("obstacle",) for i in range(n)]
     return {"env_id": 0, "entry_id": task_id, "start": 0, "split": "seen", "task_id": task_id, "family": family,
             "targets": targets, "trajectory": trajectory, "commands": trajectory, "collisions": flags,
-            "touched": touched}  # fmt: skip
+            "touched": touched, "rho": rho}  # fmt: skip
 
 
 def test_outcomes_per_rollout_and_by_family():
     path = straight((1.0, 4.0, 1.4), (2.4, 4.0, 1.25), 21)  # x = 1 + 0.07 i: in the goal (x >= 2.2) from sample 18
     away = straight((1.0, 4.0, 1.4), (1.0, 2.0, 1.4), 21)
     rows = [analyse(_record("reach", 0, path, GOAL[None]), 11, 10.0),
-            analyse(_record("reach", 0, away, GOAL[None], hit=4), 11, 10.0),
+            analyse(_record("reach", 0, away, GOAL[None], hit=4, rho=-0.1), 11, 10.0),
             analyse(_record("reach_two", 1, path, np.stack([GOAL, PAD])), 11, 10.0)]  # fmt: skip
     assert rows[0]["nl_task"] and rows[0]["visit_steps"] == [18] and rows[0]["first_target_min_step"] == 18
     assert rows[0]["first_target_min_dist"] == 0.0 and not rows[0]["collision"]
@@ -96,7 +100,7 @@ def test_outcomes_per_rollout_and_by_family():
     assert rows[0]["mean_cmd_speed"] == pytest.approx(np.linalg.norm([1.4, 0, -0.15]) / 2.0)
     s = by_family(rows)
     assert s["all"]["rollouts"] == 3 and s["all"]["nl_task"] == pytest.approx(33.33)
-    assert s["reach"]["nl_task"] == 50.0 and s["reach"]["collision"] == 50.0
+    assert s["reach"]["nl_task"] == 50.0 and s["reach"]["collision"] == 50.0 and s["reach"]["stl_sat"] == 50.0
     assert s["reach"]["first_collision_with"] == {"obstacle": 1} and s["reach"]["first_collision_step"]["median"] == 4
     assert (s["reach_two"]["stage_1"], s["reach_two"]["stage_2"], s["reach_two"]["stage_2_given_1"]) == (
         100.0,

@@ -14,7 +14,7 @@ from pathlib import Path
 from lvla.diagnose.summary import progress
 from lvla.tracking import Tracker
 
-HEADLINE = ("nl_task", "first_target_reach", "collision", "stage_2", "stage_3")
+HEADLINE = ("nl_task", "stl_sat", "first_target_reach", "collision", "stage_2", "stage_3")
 DETAIL = ("first_target_min_dist_m", "first_collision_step", "mean_cmd_speed_mps")
 
 

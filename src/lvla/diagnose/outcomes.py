@@ -60,7 +60,8 @@ def analyse(rec: dict, longest: int, rate_hz: float) -> dict:
     return {
         "env_id": rec["env_id"], "entry_id": rec["entry_id"], "start": rec["start"], "split": rec["split"],
         "task_id": rec["task_id"], "family": rec["family"], "n_targets": len(targets),
-        "nl_task": len(visits) == len(targets), "stages_done": len(visits), "visit_steps": visits,
+        "nl_task": len(visits) == len(targets), "stl_sat": rec["rho"] >= 0.0, "stages_done": len(visits),
+        "visit_steps": visits,
         "first_target_reached": bool((d_first == 0).any()),
         "first_target_min_dist": float(d_first.min()), "first_target_min_step": int(d_first.argmin()),
         "collision": first >= 0, "first_collision": first,
@@ -80,7 +81,7 @@ def block(rows: list[dict]) -> dict:
     k = max(r["n_targets"] for r in rows)
     hit = [r for r in rows if r["collision"]]
     out = {
-        "rollouts": len(rows), "nl_task": pct(r["nl_task"] for r in rows),
+        "rollouts": len(rows), "nl_task": pct(r["nl_task"] for r in rows), "stl_sat": pct(r["stl_sat"] for r in rows),
         "first_target_reach": pct(r["first_target_reached"] for r in rows),
         "collision": pct(r["collision"] for r in rows),
         **{f"stage_{j + 1}": pct(r["stages_done"] > j for r in rows if r["n_targets"] > j) for j in range(k)},

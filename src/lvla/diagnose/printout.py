@@ -50,7 +50,8 @@ def closed_lines(summary: dict, name: str = "eval") -> list[str]:
         closest = b["first_target_min_dist_m"].get("median"), b["first_target_min_step"].get("median")
         hit = f" at step {b['first_collision_step']['median']} (median) with {b['first_collision_with']}" if b[
             "first_collision_step"].get("n") else ""  # fmt: skip
-        lines.append(f"  [{name}] {family} ({b['rollouts']}): NL {b['nl_task']} %, 1st reach {b['first_target_reach']}"
+        lines.append(f"  [{name}] {family} ({b['rollouts']}): NL {b['nl_task']} %, STL sat {b['stl_sat']} %, "
+                     f"1st reach {b['first_target_reach']}"
                      f" %, stages {'/'.join(s[6:] for s in stages)}: {'/'.join(str(b[s]) for s in stages)} %; closest "
                      f"to 1st target {closest[0]} m at step {closest[1]} (median); collision {b['collision']} %{hit}; "
                      f"cmd speed {_mean(b, 'mean_cmd_speed_mps')} m/s (demos {_mean(b, 'demo_mean_cmd_speed_mps')}), "
