@@ -23,7 +23,7 @@ from lvla.models.processor import Normalizer
 from lvla.seeds import rng_for
 
 QUANTILES = (0.5, 0.9, 0.99)
-WINDOW_GAPS = (0.25, 0.5, 1.0, 2.0)  # m: candidate values of train.objectives.ipo.window_gap
+WINDOW_GAPS = (0.25, 0.5, 1.0, 2.0)  # m: candidate limits on ‖p⁻_τ − p⁺_τ‖ for the windows W_i
 
 
 def standardised_rms(chunks: np.ndarray, origins: np.ndarray, normalizer: Normalizer) -> np.ndarray:
@@ -51,8 +51,8 @@ def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequ
 
 
 def within_gap(gap: np.ndarray, pair: np.ndarray, max_gap: float) -> np.ndarray:
-    """(W,) bool: the windows ``train.objectives.ipo.window_gap = max_gap`` leaves as W_i candidates (as
-    lvla.train.data.Demonstrations.comparable_steps): those within ``max_gap``, or a pair's closest if none is."""
+    """(W,) bool: the W_i candidates a limit ``max_gap`` on ‖p⁻_τ − p⁺_τ‖ leaves: the windows within it, or a
+    pair's closest window if none is (so every pair keeps one)."""
     keep = gap <= max_gap
     for i in np.unique(pair[~keep]):
         rows = np.flatnonzero(pair == i)
@@ -62,7 +62,7 @@ def within_gap(gap: np.ndarray, pair: np.ndarray, max_gap: float) -> np.ndarray:
 
 
 def gap_table(scale: Mapping[str, np.ndarray], gaps: Sequence[float]) -> list[dict[str, float]]:
-    """Per ``window_gap`` G: the share of windows kept, the share of pairs with a window within G, and a⁻'s scale
+    """Per limit G: the share of windows kept, the share of pairs with a window within G, and a⁻'s scale
     on the kept windows (what Stage 2 would be trained on)."""
     rows = []
     for g in gaps:
