@@ -429,10 +429,12 @@ class TrainParams(ParamsSection):
                 parent = self.methods[m.init]
                 if (parent.spec_input, parent.spec_location) != (m.spec_input, m.spec_location):
                     raise ValueError(f"methods.{name}.spec_input: Stage 2 must keep the spec pathway of {m.init!r}")
-            try:  # the merge itself is lvla.train.settings.optimisation; here only its values are checked
-                TrainCommonParams.model_validate(self.common.model_dump() | m.optim)
+            try:  # the merge itself is lvla.train.settings.optimisation; strict: training receives the value as written
+                TrainCommonParams.model_validate(self.common.model_dump() | m.optim, strict=True)
             except ValidationError as err:
-                raise ValueError(f"methods.{name}.optim: {err.errors()[0]['msg']}") from None
+                first = err.errors()[0]
+                key = ".".join(map(str, first["loc"]))
+                raise ValueError(f"methods.{name}.optim.{key}: {first['msg']} (got {first['input']!r})") from None
         return self
 
 
