@@ -150,6 +150,7 @@ stages:
       - src/lvla/errors.py
       - src/lvla/scenes/mjcf.py
       - src/lvla/scenes/model.py
+      - src/lvla/sim/episode.py
       - src/lvla/sim/frames.py
       - src/lvla/sim/model.py
       - src/lvla/sim/render.py
@@ -272,6 +273,7 @@ stages:
         - src/lvla/scenes/model.py
         - src/lvla/scenes/tables.py
         - src/lvla/seeds.py
+        - src/lvla/sim/episode.py
         - src/lvla/sim/tables.py
         - src/lvla/stl/graph.py
         - src/lvla/stl/parser.py

@@ -27,7 +27,8 @@ from lvla.models.processor import Processor
 from lvla.scenes.mjcf import mjcf_path
 from lvla.scenes.model import Task
 from lvla.scenes.tables import ENVS_SCHEMA, TASKS_SCHEMA, envs_table, read_scenes, tasks_table
-from lvla.sim.frames import held, trajectory_states
+from lvla.sim.episode import held
+from lvla.sim.frames import trajectory_states
 from lvla.sim.model import complete_mjcf
 from lvla.sim.render import CAMERAS
 from lvla.sim.tables import frames_schema, frames_table, shard_path

@@ -11,11 +11,10 @@ from lvla.diagnose.geometry import (
     nearest_path_distance,
     path_distance,
     visit_depths,
-    visit_steps,
 )
 from lvla.diagnose.openloop import chunk_indices, openloop, phase_of, pick_frames
 from lvla.diagnose.sampling import frame_batch, key_noise, sample_chunks
-from lvla.evaluate.metrics import ordered_visits
+from lvla.evaluate.metrics import ordered_visits, visit_steps
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from tests.diagnose.helpers import CFG, Replay, frame_set

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 
-from lvla.sim.frames import RenderConfig, Shard, decision_steps, held, render_shard, trajectory_states
+from lvla.sim.episode import held
+from lvla.sim.frames import RenderConfig, Shard, decision_steps, render_shard, trajectory_states
 from lvla.sim.model import complete_mjcf, heading_sequence, next_heading
 from lvla.sim.render import SceneRenderer
 from lvla.sim.tables import frames_schema, images_of

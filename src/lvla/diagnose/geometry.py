@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from lvla.evaluate.metrics import visit_steps
+
 
 def box_distance(points: np.ndarray, box: np.ndarray) -> np.ndarray:
     """Euclidean distance of points (..., 3) to the axis-aligned box (2, 3); 0 inside."""
@@ -14,19 +16,6 @@ def box_distance(points: np.ndarray, box: np.ndarray) -> np.ndarray:
 def box_depth(points: np.ndarray, box: np.ndarray) -> np.ndarray:
     """L∞ depth of points (..., 3) inside the box: positive inside, negative outside."""
     return np.minimum(points - box[0], box[1] - points).min(axis=-1)
-
-
-def visit_steps(positions: np.ndarray, targets: np.ndarray) -> list[int]:
-    """The sample at which each target (k, 2, 3) is entered, in order, after the previous visit; stops at the
-    first target never entered (``lvla.evaluate.metrics.ordered_visits`` is ``len(...) == k``)."""
-    out, start = [], 0
-    for box in targets:
-        inside = np.flatnonzero(((positions[start:] >= box[0]) & (positions[start:] <= box[1])).all(axis=1))
-        if not len(inside):
-            break
-        out.append(start + int(inside[0]))
-        start = out[-1] + 1
-    return out
 
 
 def visit_depths(positions: np.ndarray, targets: np.ndarray) -> list[float]:

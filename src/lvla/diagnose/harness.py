@@ -22,7 +22,7 @@ from lvla.diagnose.tracing import TracingSimulator
 from lvla.evaluate.metrics import ordered_visits
 from lvla.evaluate.rollout import EvalConfig
 from lvla.seeds import derive_seed
-from lvla.sim.frames import held
+from lvla.sim.episode import held
 
 
 def replay(xml: str, demos: list[Demo], s: EvalConfig, seeds: list[int]) -> list[dict]:

@@ -19,10 +19,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from lvla.diagnose.geometry import box_distance, nearest_path_distance, path_distance, visit_steps
+from lvla.diagnose.geometry import box_distance, nearest_path_distance, path_distance
 from lvla.diagnose.inputs import Demo
 from lvla.diagnose.sampling import sample_chunks
 from lvla.diagnose.summary import pct, stats
+from lvla.evaluate.metrics import visit_steps
 from lvla.seeds import derive_seed
 from lvla.train.data import Demonstrations
 

@@ -13,11 +13,12 @@ from collections import Counter
 
 import numpy as np
 
-from lvla.diagnose.geometry import box_distance, visit_steps
+from lvla.diagnose.geometry import box_distance
 from lvla.diagnose.inputs import Demo
 from lvla.diagnose.summary import pct, stats
+from lvla.evaluate.metrics import visit_steps
 from lvla.scenes.tasks import FAMILIES
-from lvla.sim.frames import held
+from lvla.sim.episode import held
 
 BIN = 10  # steps per speed bin
 

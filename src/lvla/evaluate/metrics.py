@@ -20,15 +20,22 @@ from lvla.seeds import derive_seed
 RATES = ("stl_sat", "nl_task", "collision", "safe")
 
 
-def ordered_visits(positions: np.ndarray, targets: np.ndarray) -> bool:
-    """Whether positions (T, 3) enter targets (k, 2, 3) one after another, in order."""
-    start = 0
+def visit_steps(positions: np.ndarray, targets: np.ndarray) -> list[int]:
+    """The sample at which positions (T, 3) enter each target (k, 2, 3), each after the previous visit; stops at
+    the first target never entered."""
+    out, start = [], 0
     for box in targets:
         inside = np.flatnonzero(((positions[start:] >= box[0]) & (positions[start:] <= box[1])).all(axis=1))
         if not len(inside):
-            return False
-        start += int(inside[0]) + 1
-    return True
+            break
+        out.append(start + int(inside[0]))
+        start = out[-1] + 1
+    return out
+
+
+def ordered_visits(positions: np.ndarray, targets: np.ndarray) -> bool:
+    """Whether positions (T, 3) enter targets (k, 2, 3) one after another, in order (NL task success)."""
+    return len(visit_steps(positions, targets)) == len(targets)
 
 
 def bootstrap_ci(values: Sequence[float], seed: int, resamples: int, level: float) -> tuple[float, float]:

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from lvla.artifacts import write_parquet
+from lvla.sim.episode import held
 from lvla.sim.model import heading_sequence, initial_heading
 from lvla.sim.render import CAMERAS, SceneRenderer
 from lvla.sim.tables import frames_schema, frames_table, shard_path
@@ -79,11 +80,6 @@ def decision_steps(n_samples: int, stride: int, episode_steps: int, hover_stride
     flight = np.arange(0, n_samples, stride)
     hover = np.arange(n_samples - 1 + hover_stride, episode_steps, hover_stride)
     return np.concatenate([flight, hover])
-
-
-def held(positions: np.ndarray, steps: int) -> np.ndarray:
-    """(steps, 3): the trajectory, then its last sample held (the episode a rollout of it would fly)."""
-    return positions[np.minimum(np.arange(steps), len(positions) - 1)]
 
 
 def trajectory_states(positions: np.ndarray, centre: np.ndarray, smoothing: float, rate_hz: float) -> np.ndarray:

@@ -29,6 +29,7 @@ from lvla.models.processor import Normalizer, Processor, state_features
 from lvla.scenes.model import Warehouse
 from lvla.scenes.tables import read_scenes
 from lvla.seeds import derive_seed
+from lvla.sim.episode import held
 from lvla.sim.tables import images_of, shard_paths
 from lvla.stl.tables import BANK_SCHEMA
 
@@ -68,15 +69,11 @@ class Demonstrations:
 
     def chunk_at(self, traj_id: int, step: int) -> np.ndarray:
         """(K, 3): positions after ``step``, the final state held past the end."""
-        pos = self.positions[traj_id]
-        idx = np.minimum(np.arange(step + 1, step + 1 + self.chunk), len(pos) - 1)
-        return pos[idx]
+        return held(self.positions[traj_id], self.chunk, start=step + 1)
 
     def episode(self, traj_id: int) -> np.ndarray:
         """(episode_steps, 3): the demonstration held at its last sample (what ρ was computed on)."""
-        pos = self.positions[traj_id]
-        idx = np.minimum(np.arange(self.episode_steps), len(pos) - 1)
-        return pos[idx]
+        return held(self.positions[traj_id], self.episode_steps)
 
     def observations(self, traj_ids: Sequence[int], steps: Sequence[int]) -> tuple[np.ndarray, ...]:
         """Ego frames, room frames, raw states (x, y, z, ψ, vx, vy, vz) for (traj_id, step) pairs."""

@@ -45,7 +45,7 @@ class LoopConfig:
     log_every: int
     ema_decay: float  # 0: evaluate the last weights; else their moving average (lvla.train.ema)
     snapshots: int  # copies of the (averaged) weights at evenly spaced steps, for the learning curve
-    precision: str  # fp32 | bf16 (autocast of the forward pass on the CPU)
+    precision: str  # fp32 | bf16 (autocast of the forward pass on the weights' device)
 
     @classmethod
     def from_params(cls, common: Any, steps: int) -> LoopConfig:
@@ -87,6 +87,7 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
     receives the (averaged) state dict at every step of :meth:`LoopConfig.snapshot_steps`.
     """
     params = [p for p in model.parameters() if p.requires_grad]
+    device = params[0].device.type  # autocast on the device the weights are on
     optimizer = torch.optim.AdamW(params, lr=settings.lr, weight_decay=settings.weight_decay)
     schedule = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda s: lr_factor(s, settings))
     generator = torch.Generator().manual_seed(seed)
@@ -97,7 +98,7 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
                disable=os.environ.get("LVLA_PROGRESS") == "0")  # fmt: skip
     clock, seen, keep = time.perf_counter(), 0, set(settings.snapshot_steps())
     for step in bar:
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=settings.precision == "bf16"):
+        with torch.autocast(device, dtype=torch.bfloat16, enabled=settings.precision == "bf16"):
             loss, logs, samples = step_fn(generator)
         optimizer.zero_grad(set_to_none=True)
         loss.backward()
