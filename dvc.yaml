@@ -321,13 +321,15 @@ stages:
       cmd: >-
         python pipeline/eval.py ${key} --checkpoint ${art.models}/${key}.pt --entries ${art.entries}
         --envs ${art.envs} --tasks ${art.tasks} --mjcf ${art.mjcf} --bank ${art.bank}
-        --rollouts ${art.eval}/${key}/rollouts.parquet --summary ${art.eval_metrics}/${key}.json
+        --rollouts ${art.eval}/${key}/rollouts.parquet --swapped ${art.eval}/${key}/swapped.parquet
+        --summary ${art.eval_metrics}/${key}.json
       deps:
         - pipeline/_common.py
         - pipeline/eval.py
         - src/lvla/artifacts.py
         - src/lvla/curate/tables.py
         - src/lvla/errors.py
+        - src/lvla/evaluate/counterfactual.py
         - src/lvla/evaluate/entries.py
         - src/lvla/evaluate/jobs.py
         - src/lvla/evaluate/metrics.py
@@ -371,6 +373,7 @@ stages:
         - eval
       outs:
         - ${art.eval}/${key}/rollouts.parquet
+        - ${art.eval}/${key}/swapped.parquet
       metrics:
         - ${art.eval_metrics}/${key}.json:
             cache: false
@@ -391,6 +394,7 @@ stages:
       - src/lvla/errors.py
       - src/lvla/evaluate/metrics.py
       - src/lvla/evaluate/tables.py
+      - src/lvla/report/conditioning.py
       - src/lvla/report/figures.py
       - src/lvla/report/plotting.py
       - src/lvla/report/readme.py

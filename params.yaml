@@ -247,8 +247,9 @@ eval:                        # stages eval@<method>: closed-loop rollouts of eve
   confidence: 0.95
 
 report:                      # stage `report`: tables and figures, ours beside the paper's (paper/results.json)
-  comparisons:               # paired differences a − b in STL Sat on the same rollouts
+  comparisons:               # paired differences a − b in STL Sat on the same rollouts (with exact McNemar tests)
     - [logic_vla, stl_sft]
     - [logic_vla, base]
+    - [stl_sft, sft_random_encoder]   # does the pre-trained encoder matter?
   example_methods: [base, logic_vla]   # drawn over the scene, entries where the second gains most first
   rollout_examples: 3

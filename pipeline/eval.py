@@ -1,4 +1,5 @@
-"""Stages `eval@<method>`: closed-loop rollouts of one trained policy on every evaluation entry."""
+"""Stages `eval@<method>`: closed-loop rollouts of one trained policy on every evaluation entry, and the same
+rollouts with each entry's formula swapped for another of its split (lvla.evaluate.counterfactual)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,10 @@ from _common import fan_out_options, run_stage
 from lvla import config
 from lvla.artifacts import write_json, write_parquet
 from lvla.errors import ArtifactError, ParamsError
+from lvla.evaluate.counterfactual import swapped_count, swapped_entries
 from lvla.evaluate.entries import read_entries
 from lvla.evaluate.jobs import WarehouseJob, run_job
-from lvla.evaluate.metrics import summarize, summary_seed
+from lvla.evaluate.metrics import conditioning, summarize, summary_seed
 from lvla.evaluate.rollout import EvalConfig
 from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_table
 from lvla.models.checkpoint import load_policy
@@ -20,7 +22,7 @@ from lvla.scenes.mjcf import read_mjcf
 from lvla.scenes.tables import read_scenes
 from lvla.tracking import Tracker
 
-PATHS = ("checkpoint", "entries", "envs", "tasks", "mjcf", "bank", "rollouts", "summary")
+PATHS = ("checkpoint", "entries", "envs", "tasks", "mjcf", "bank", "rollouts", "swapped", "summary")
 
 
 def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
@@ -34,20 +36,35 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     s, signals = EvalConfig.from_params(params), tuple(params.stl.signals)
     scenes = read_scenes(io.envs, io.tasks)
     entries = read_entries(io.entries, scenes, io.bank)
+    swapped = swapped_entries(entries, params.seed)
     # The checkpoint path is absolute: a Dask worker loads it from its own working directory.
     jobs = [WarehouseJob(str(io.checkpoint.resolve()), stage, read_mjcf(io.mjcf, env), scenes.warehouses[env],
-                         tuple(entries[env]), s, signals) for env in sorted(entries)]  # fmt: skip
-    records = [r for part in fan_out(run_job, jobs, desc=f"eval@{io.key}", **fan_out_options(params)) for r in part]
-    table = rollouts_table(records)
+                         tuple(group[env]), s, signals)
+            for group in (entries, swapped) for env in sorted(group)]  # fmt: skip
+    parts = fan_out(run_job, jobs, desc=f"eval@{io.key}", **fan_out_options(params))
+    own, other = ([r for part in half for r in part] for half in (parts[: len(entries)], parts[len(entries) :]))
+    table, other_table = rollouts_table(own), rollouts_table(other)
     write_parquet(table, io.rollouts, ROLLOUTS_SCHEMA)
-    e = params.eval
-    summary = summarize(table.to_pandas(), summary_seed(params.seed), e.bootstrap_resamples, e.confidence)
+    write_parquet(other_table, io.swapped, ROLLOUTS_SCHEMA)
+    e, seed = params.eval, summary_seed(params.seed)
+    summary = summarize(table.to_pandas(), seed, e.bootstrap_resamples, e.confidence)
+    counts = swapped_count(swapped)
+    for split, c in conditioning(table.to_pandas(), other_table.to_pandas(), seed, e.bootstrap_resamples,
+                                 e.confidence).items():  # fmt: skip
+        summary[split] |= {"swapped_stl_sat": c["swapped_stl_sat"], "swapped_stl_sat_ci": c["swapped_stl_sat_ci"],
+                           "conditioning_gap": c["gap"], "swapped_entries": counts.get(split, 0)}  # fmt: skip
     write_json(summary, io.summary)
     tracker.log_metrics({f"{split}/{k}": v for split, m in summary.items() for k, v in m.items()
-                         if isinstance(v, (int, float))})  # fmt: skip
+                         if isinstance(v, (int, float))}
+                        | {f"{split}/conditioning_gap": m["conditioning_gap"]["difference"]
+                           for split, m in summary.items()})  # fmt: skip
     tracker.log_dict(summary, "eval_metrics.json")
     sat = ", ".join(f"{split} {m['stl_sat']:.1f}%" for split, m in summary.items())
-    return f"{len(records)} rollouts over {len(jobs)} warehouses; STL sat {sat}"
+    gap = ", ".join(f"{split} {m['conditioning_gap']['difference']:+.1f}" for split, m in summary.items())
+    return (
+        f"{len(own)} rollouts (and as many with swapped formulas) over {len(entries)} warehouses; "
+        f"STL sat {sat}; true − swapped φ {gap} points"
+    )
 
 
 if __name__ == "__main__":

@@ -12,8 +12,9 @@ from lvla.crate.tables import TRAJECTORIES_SCHEMA
 from lvla.curate.tables import ENTRIES_SCHEMA
 from lvla.errors import ArtifactError
 from lvla.evaluate.metrics import summarize, summary_seed
-from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_path
+from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_path, swapped_path
 from lvla.report import figures
+from lvla.report.conditioning import conditioning_frame, write_conditioning
 from lvla.report.readme import report_readme
 from lvla.report.summary import dataset_counts, paired_comparisons
 from lvla.report.tables import (
@@ -40,6 +41,7 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
                             f"with `git checkout -- {io.paper}`")  # fmt: skip
     paper, methods, e = read_json(io.paper, "the repository (git checkout)"), list(params.train.methods), params.eval
     rollouts = {m: read_parquet(rollouts_path(io.eval, m), ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
+    swapped = {m: read_parquet(swapped_path(io.eval, m), ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
     # The summaries eval@<method> writes, recomputed from its rollouts with the same seed: one source of truth.
     metrics = {
         m: summarize(r, summary_seed(params.seed), e.bootstrap_resamples, e.confidence) for m, r in rollouts.items()
@@ -54,6 +56,8 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     except KeyError as err:
         raise ArtifactError(f"report: {err.args[0]}") from None
     written = [p for t in tables for p in write_table(t, io.tables)]
+    cond = conditioning_frame(rollouts, swapped, summary_seed(params.seed), e.bootstrap_resamples, e.confidence)
+    written += write_conditioning(cond, io.tables)
     paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence)
     write_json(paired, io.paired)
     scenes, texts = read_scenes(io.envs, io.tasks), dict(zip(bank.formula_id, bank.text, strict=True))
@@ -64,7 +68,7 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
                 figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
                 figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
                 figures.rollouts_figure(examples, io.figures / "rollouts.png")]  # fmt: skip
-    report_readme(io.readme, tables, io.tables, metrics, paired, pictures, e.confidence)
+    report_readme(io.readme, tables, io.tables, metrics, paired, cond, pictures, e.confidence)
     tracker.log_metrics({f"{k}/{s}": v["difference"] for k, per in paired.items() for s, v in per.items()})
     for path in [*written, *pictures, io.readme]:
         tracker.log_artifact(path)

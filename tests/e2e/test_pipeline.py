@@ -50,7 +50,13 @@ def test_the_whole_chain_writes_every_table_and_figure(pipeline):
         rollouts = pd.read_parquet(root / f"artifacts/eval/{method}/rollouts.parquet")
         assert len(rollouts) == sum(len(s) for s in entries.initial_states)  # every entry x initial state
         assert {len(t) for t in rollouts.trajectory} == {repo.params()["monitor"]["episode_steps"]}
-        _check_metrics(json.loads((root / f"reports/metrics/{method}.json").read_text()), rollouts)
+        metrics = json.loads((root / f"reports/metrics/{method}.json").read_text())
+        _check_metrics(metrics, rollouts)
+        swapped = pd.read_parquet(root / f"artifacts/eval/{method}/swapped.parquet")
+        assert swapped[["entry_id", "start", "seed"]].equals(rollouts[["entry_id", "start", "seed"]])
+        if repo.params()["train"]["methods"][method]["spec_input"] == "none":  # STL-blind: the control, gap 0
+            assert swapped.rho.equals(rollouts.rho)
+            assert all(m["conditioning_gap"]["difference"] == 0.0 for m in metrics.values())
     for table in TABLES:
         for suffix in ("", "_vs_paper"):
             for ext in ("md", "tex", "csv"):
@@ -63,6 +69,8 @@ def test_the_whole_chain_writes_every_table_and_figure(pipeline):
     assert set(paired) == {f"{a}_vs_{b}" for a, b in repo.params()["report"]["comparisons"]}
     for d in paired["logic_vla_vs_base"].values():
         assert -100.0 <= d["ci"][0] <= d["difference"] <= d["ci"][1] <= 100.0
+        assert 0.0 < d["mcnemar_p"] <= 1.0 and d["a_only"] + d["b_only"] <= d["pairs"]
+    assert "Does the policy read the formula?" in readme and (root / "reports/tables/conditioning.md").is_file()
 
 
 def test_a_second_repro_does_nothing(pipeline):

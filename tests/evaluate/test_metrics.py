@@ -6,7 +6,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from lvla.evaluate.metrics import bootstrap_ci, ordered_visits, paired_difference, summarize
+from lvla.evaluate.metrics import (
+    bootstrap_ci,
+    conditioning,
+    mcnemar_exact,
+    ordered_visits,
+    paired_difference,
+    summarize,
+)
 
 A = np.array([[[1.0, 1.0, 1.0], [2.0, 2.0, 2.0]]])  # target box A: [1, 2]^3
 B = np.array([[[4.0, 1.0, 1.0], [5.0, 2.0, 2.0]]])  # target box B: x in [4, 5]
@@ -83,3 +90,27 @@ def test_paired_difference_matches_on_entry_and_start():
     out = paired_difference(a, b, seed=0, column="stl_sat", resamples=2000, level=0.95)
     assert out["pairs"] == 4 and out["difference"] == 50.0
     assert out["ci"][0] <= 50.0 <= out["ci"][1]
+    assert (out["a_only"], out["b_only"]) == (2, 0) and out["mcnemar_p"] == 0.5  # 2 · P(X ≤ 0 | n=2) = 2/4
+
+
+def test_exact_mcnemar_by_hand():
+    # 1 vs 5 discordant pairs: p = 2 · (C(6,0) + C(6,1)) / 2⁶ = 2 · 7/64.
+    a = np.array([True] * 1 + [False] * 5 + [True] * 4 + [False] * 3)
+    b = np.array([False] * 1 + [True] * 5 + [True] * 4 + [False] * 3)
+    assert mcnemar_exact(a, b) == {"a_only": 1, "b_only": 5, "mcnemar_p": 14 / 64}
+    assert mcnemar_exact(b, a)["mcnemar_p"] == 14 / 64  # symmetric
+    assert mcnemar_exact(a, a) == {"a_only": 0, "b_only": 0, "mcnemar_p": 1.0}  # no discordant pair: no evidence
+    assert mcnemar_exact(np.ones(3, bool), np.zeros(3, bool))["mcnemar_p"] == 0.25  # 2 · 1/8
+
+
+def test_conditioning_gap_is_own_minus_swapped_on_the_same_rollouts():
+    own = pd.concat([_rollouts([1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
+                     _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen")])  # fmt: skip
+    swapped = pd.concat([_rollouts([-1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
+                         _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen")])  # fmt: skip
+    out = conditioning(own, swapped, seed=0, resamples=500, level=0.95)
+    seen = out["seen"]
+    assert seen["stl_sat"] == pytest.approx(200 / 3) and seen["swapped_stl_sat"] == pytest.approx(100 / 3)
+    assert seen["gap"]["difference"] == pytest.approx(100 / 3) and seen["gap"]["pairs"] == 3
+    assert (seen["gap"]["a_only"], seen["gap"]["b_only"]) == (1, 0)
+    assert out["unseen"]["gap"]["difference"] == 0.0 and out["unseen"]["gap"]["mcnemar_p"] == 1.0

@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -69,10 +70,39 @@ def summarize(rollouts: pd.DataFrame, seed: int, resamples: int, level: float) -
     return out
 
 
+def mcnemar_exact(a: np.ndarray, b: np.ndarray) -> dict:
+    """The exact two-sided McNemar test of paired outcomes ``a``, ``b`` (bool, same rollouts).
+
+    Only the discordant pairs count: n_a = #(a, not b), n_b = #(b, not a); under H0 (same rate) each discordant
+    pair is a fair coin, so p = min(1, 2·P(X ≤ min(n_a, n_b))) with X ~ Binomial(n_a + n_b, ½).
+    """
+    a, b = np.asarray(a, dtype=bool), np.asarray(b, dtype=bool)
+    only_a, only_b = int((a & ~b).sum()), int((~a & b).sum())
+    n = only_a + only_b
+    tail = sum(math.comb(n, i) for i in range(min(only_a, only_b) + 1)) / 2**n
+    return {"a_only": only_a, "b_only": only_b, "mcnemar_p": min(1.0, 2 * tail)}
+
+
 def paired_difference(a: pd.DataFrame, b: pd.DataFrame, seed: int, column: str, resamples: int, level: float) -> dict:
-    """Mean of a − b over the same (entry, initial state) rollouts, in points, with a bootstrap CI."""
+    """Mean of a − b over the same (entry, initial state) rollouts, in points, with a bootstrap CI and the exact
+    McNemar test of the boolean ``column``."""
     keys = ["entry_id", "start"]
     joined = a[[*keys, column]].merge(b[[*keys, column]], on=keys, suffixes=("_a", "_b"))
     diff = joined[f"{column}_a"].astype(float) - joined[f"{column}_b"].astype(float)
     lo, hi = bootstrap_ci(diff.to_numpy(), seed, resamples, level)
-    return {"difference": 100 * float(diff.mean()), "ci": [100 * lo, 100 * hi], "pairs": int(len(diff))}
+    test = mcnemar_exact(joined[f"{column}_a"].to_numpy(), joined[f"{column}_b"].to_numpy())
+    return {"difference": 100 * float(diff.mean()), "ci": [100 * lo, 100 * hi], "pairs": int(len(diff))} | test
+
+
+def conditioning(own: pd.DataFrame, swapped: pd.DataFrame, seed: int, resamples: int, level: float) -> dict:
+    """Per split: STL Sat (%) with each entry's own formula and with a swapped one (lvla.evaluate.counterfactual),
+    both scored on the entry's own formula, and the paired gap own − swapped (points, bootstrap CI, McNemar)."""
+    out = {}
+    for split, rows in own.groupby("split", sort=True):
+        other = swapped[swapped.split == split]
+        values = other.stl_sat.astype(float).to_numpy()
+        lo, hi = bootstrap_ci(values, seed, resamples, level)
+        out[str(split)] = {"stl_sat": 100 * float(rows.stl_sat.mean()), "swapped_stl_sat": 100 * float(values.mean()),
+                           "swapped_stl_sat_ci": [100 * lo, 100 * hi],
+                           "gap": paired_difference(rows, other, seed, "stl_sat", resamples, level)}  # fmt: skip
+    return out

@@ -54,6 +54,12 @@ class Entry:
     targets: np.ndarray  # (k, 2, 3) target boxes in visiting order
     starts: np.ndarray  # (N, 3)
     seeds: tuple[int, ...]  # one per initial state
+    given_formula: str | None = None  # the formula the policy is given, if not its own (lvla.evaluate.counterfactual)
+
+    @property
+    def prompt_formula(self) -> str:
+        """The formula the policy reads; ρ is always computed on :attr:`formula`."""
+        return self.formula if self.given_formula is None else self.given_formula
 
 
 def _states(sim: BatchSimulator) -> np.ndarray:
@@ -78,7 +84,7 @@ def fly(policy: Policy, processor: Processor, sim: BatchSimulator, warehouse: Wa
     seeds = [e.seeds[i] for e, i in flat]
     sim.reset(np.stack([e.starts[i] for e, i in flat]), seeds)
     generators = [torch.Generator().manual_seed(int(seed) % 2**63) for seed in seeds]
-    instructions, formulas = [e.instruction for e, _ in flat], [e.formula for e, _ in flat]
+    instructions, formulas = [e.instruction for e, _ in flat], [e.prompt_formula for e, _ in flat]
     policy.eval()
     done, queries = 0, []
     while done < s.episode_steps:

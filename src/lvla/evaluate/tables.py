@@ -30,3 +30,8 @@ def rollouts_table(records: Sequence[dict]) -> pa.Table:
 def rollouts_path(folder: Path, method: str) -> Path:
     """Where stage ``eval@<method>`` writes its rollouts under the eval folder (dvc.yaml's outs, checked by a test)."""
     return Path(folder) / method / "rollouts.parquet"
+
+
+def swapped_path(folder: Path, method: str) -> Path:
+    """Where stage ``eval@<method>`` writes its swapped-formula rollouts (lvla.evaluate.counterfactual)."""
+    return Path(folder) / method / "swapped.parquet"

@@ -6,7 +6,10 @@ import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import pandas as pd
+
 from lvla.artifacts import atomic_path
+from lvla.report.conditioning import TITLE as CONDITIONING
 from lvla.report.summary import verdict
 from lvla.report.tables import SPLIT_NAMES, Table, markdown
 
@@ -24,16 +27,18 @@ DEFINITIONS = """\
 
 
 def _paired_markdown(paired: Mapping) -> str:
-    lines = ["| comparison | split | STL Sat difference (points) | CI | pairs |", "|---|---|---|---|---|"]
+    lines = ["| comparison | split | STL Sat difference (points) | CI | pairs | only a / only b | exact McNemar p |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
     for name, per in paired.items():
         for split, d in per.items():
             lines.append(f"| {name.replace('_', ' ')} | {SPLIT_NAMES.get(split, split)} | {d['difference']:+.1f} | "
-                         f"[{d['ci'][0]:+.1f}, {d['ci'][1]:+.1f}] | {d['pairs']} |")  # fmt: skip
+                         f"[{d['ci'][0]:+.1f}, {d['ci'][1]:+.1f}] | {d['pairs']} | {d['a_only']} / {d['b_only']} | "
+                         f"{d['mcnemar_p']:.3g} |")  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
 def report_readme(path: Path, tables: Sequence[Table], tables_folder: Path, metrics: Mapping, paired: Mapping,
-                  pictures: Sequence[Path], confidence: float) -> Path:  # fmt: skip
+                  conditioning: pd.DataFrame, pictures: Sequence[Path], confidence: float) -> Path:  # fmt: skip
     """The README beside the tables and figures; links are relative to its own folder."""
     main = next(t for t in tables if t.name == "table1_main")
     here = Path(path).parent
@@ -64,6 +69,14 @@ from the MLflow runs after `dvc repro`).
 ## Paired comparisons (same entries, same initial states, same seeds)
 
 {_paired_markdown(paired)}
+## Does the policy read the formula?
+
+{CONDITIONING}. Each entry is rolled out twice with the same initial states and seeds: once given its own formula,
+once given another formula of its split; both are scored on its own formula. The gap is own − swapped, paired on
+(entry, initial state), with its {100 * confidence:.0f}% bootstrap interval and the exact McNemar p-value; the
+STL-blind base is the control (0 by construction). Also in [`conditioning.md`]({folder}/conditioning.md).
+
+{markdown(conditioning)}
 ## Tables
 
 {links}
