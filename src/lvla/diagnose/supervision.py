@@ -137,10 +137,10 @@ def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], pos
                 stride: int, chunk: int, normalizer: Normalizer, seed: int) -> dict:  # fmt: skip
     """Both measurements on the curated data: pair scale over every (pair, flight step at ``stride``), and the
     formula's R² in D⁺ beside its shuffled baseline."""
-    from lvla.sim.frames import held
+    from lvla.sim.episode import held
 
-    position_at = lambda t, s: held(positions[t], s + 1)[s]  # noqa: E731
-    chunk_at = lambda t, s: held(positions[t], s + 1 + chunk)[s + 1 :]  # noqa: E731
+    position_at = lambda t, s: held(positions[t], 1, start=s)[0]  # noqa: E731
+    chunk_at = lambda t, s: held(positions[t], chunk, start=s + 1)  # noqa: E731
     flight = {t: list(range(0, len(p), stride)) for t, p in positions.items()}  # render's flight frames
     scale = pair_scale(pairs, flight, position_at, chunk_at, normalizer)
     samples = d_plus_samples(d_plus, lambda t, s: chunk_at(t, s) - position_at(t, s))
