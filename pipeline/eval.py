@@ -47,9 +47,10 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     write_parquet(table, io.rollouts, ROLLOUTS_SCHEMA)
     write_parquet(other_table, io.swapped, ROLLOUTS_SCHEMA)
     e, seed = params.eval, summary_seed(params.seed)
-    summary = summarize(table.to_pandas(), seed, e.bootstrap_resamples, e.confidence)
+    own_frame, other_frame = table.to_pandas(), other_table.to_pandas()
+    summary = summarize(own_frame, seed, e.bootstrap_resamples, e.confidence)
     counts = swapped_count(swapped)
-    for split, c in conditioning(table.to_pandas(), other_table.to_pandas(), seed, e.bootstrap_resamples,
+    for split, c in conditioning(own_frame, other_frame, seed, e.bootstrap_resamples,
                                  e.confidence).items():  # fmt: skip
         summary[split] |= {"swapped_stl_sat": c["swapped_stl_sat"], "swapped_stl_sat_ci": c["swapped_stl_sat_ci"],
                            "conditioning_gap": c["gap"], "swapped_entries": counts.get(split, 0)}  # fmt: skip

@@ -12,9 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from lvla.artifacts import atomic_path
 from lvla.evaluate.metrics import conditioning
-from lvla.report.tables import METHOD_NAMES, SPLIT_NAMES, SPLITS, markdown
+from lvla.report.tables import METHOD_NAMES, SPLIT_NAMES, SPLITS, markdown, write_text
 
 TITLE = "Conditioning: STL Sat (%) given the entry's formula vs another formula of its split, scored on its own"
 COLUMNS = ("STL Sat, own φ", "STL Sat, swapped φ", "gap (points)", "CI low", "CI high", "McNemar p")
@@ -37,9 +36,7 @@ def conditioning_frame(own: Mapping[str, pd.DataFrame], swapped: Mapping[str, pd
 
 def write_conditioning(frame: pd.DataFrame, folder: Path) -> list[Path]:
     """``conditioning.md`` and ``conditioning.csv`` under ``folder`` (ours only: the paper has no such table)."""
-    paths = [Path(folder) / "conditioning.md", Path(folder) / "conditioning.csv"]
-    texts = [f"**{TITLE}**\n\n" + markdown(frame), frame.reset_index().to_csv(index=False, float_format="%.4f")]
-    for path, text in zip(paths, texts, strict=True):
-        with atomic_path(path) as tmp:
-            tmp.write_text(text)
-    return paths
+    md, csv = Path(folder) / "conditioning.md", Path(folder) / "conditioning.csv"
+    write_text(f"**{TITLE}**\n\n" + markdown(frame), md)
+    write_text(frame.reset_index().to_csv(index=False, float_format="%.4f"), csv)
+    return [md, csv]

@@ -156,7 +156,8 @@ def latex(frame: pd.DataFrame, caption: str) -> str:
                       r"\midrule", *body, r"\bottomrule", r"\end{tabular}", r"\end{table}", ""])  # fmt: skip
 
 
-def _write(text: str, path: Path) -> None:
+def write_text(text: str, path: Path) -> None:
+    """``text`` to ``path`` atomically (a failed write leaves the previous file)."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)
 
@@ -168,8 +169,8 @@ def write_table(table: Table, folder: Path) -> list[Path]:
                 ("_vs_paper", table.side_by_side, f"{table.title}: ours, the paper's, difference"))  # fmt: skip
     for suffix, frame, title in versions:
         stem = folder / f"{table.name}{suffix}"
-        _write(f"**{title}**\n\n" + markdown(frame), stem.with_suffix(".md"))
-        _write(latex(frame, title), stem.with_suffix(".tex"))
-        _write(_flat_columns(frame).to_csv(index=False, float_format="%.4f"), stem.with_suffix(".csv"))
+        write_text(f"**{title}**\n\n" + markdown(frame), stem.with_suffix(".md"))
+        write_text(latex(frame, title), stem.with_suffix(".tex"))
+        write_text(_flat_columns(frame).to_csv(index=False, float_format="%.4f"), stem.with_suffix(".csv"))
         written += [stem.with_suffix(s) for s in (".md", ".tex", ".csv")]
     return written
