@@ -192,9 +192,9 @@ train:                       # stages train@<method> (lvla.train.methods): one D
                              # optim: the method's own values for keys of train.common (only its stage reruns)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 6000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
+       encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch (reports/sweeps/base.md)
+       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch; 9000 steps chosen on Seen (e6, reports/sweeps/base.md)
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
