@@ -186,10 +186,11 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       delta: 1.0             # δ'
       anchor_weight: 1.0     # λ
       windows: 4             # |W_i| windows per pair
+      window_gap: null       # m: W_i only at steps where ||p- - p+|| <= this (null: any flight step)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder);
-                             # optim: the method's own values for keys of train.common (only its stage reruns)
+                             # optim: the method's own values for keys of train.common or of its objective's section (only its stage reruns)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,

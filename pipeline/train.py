@@ -21,7 +21,7 @@ from lvla.train.data import bc_samples, fit_normalizer, read_d_plus, read_demons
 from lvla.train.loop import LoopConfig, fingerprint, train_loop
 from lvla.train.methods import MethodConfig, build_policy, method_policy_config
 from lvla.train.objectives import ObjectiveConfig, preference_fractions, step_for
-from lvla.train.settings import optimisation
+from lvla.train.settings import objective_settings, optimisation
 
 PATHS = ("frames", "trajectories", "envs", "tasks", "bank", "demos", "pairs", "init", "stl_encoder", "encoder",
          "checkpoint", "snapshots", "metrics", "state")  # fmt: skip
@@ -59,9 +59,11 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     objective = ObjectiveConfig.from_params(params.train, io.key)
     metrics: dict[str, float] = {}
     if method.objective == "ipo":
-        data, held = split_pairs(io.pairs, params.seed, params.train.objectives.ipo.validation_pairs)
+        held_fraction = objective_settings(params.train.objectives.ipo, m).validation_pairs
+        data, held = split_pairs(io.pairs, params.seed, held_fraction)
         if len(data) == 0:
-            raise ParamsError("train: no training pairs; lower train.objectives.ipo.validation_pairs")
+            where = f"train.objectives.ipo or train.methods.{io.key}.optim"
+            raise ParamsError(f"train: no training pairs; lower validation_pairs ({where})")
         check = derive_seed(params.seed, "train", "held_out_check")  # the same windows and noise before and after
         before = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
         metrics |= {f"held_out_{k}_before": v for k, v in before.items()}

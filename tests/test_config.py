@@ -81,6 +81,8 @@ def test_wrong_type_names_the_dotted_key(path):
         (("formulas", "thresholds", "z"), [0.2, 5.0], "formulas.thresholds.z: [0.2, 5.0] must lie inside the room"),
         (("train", "methods", "base", "optim"), {"learning_rate": 1e-3}, "optim: ['learning_rate'] are not keys"),
         (("train", "methods", "base", "optim"), {"lr": -1.0}, "methods.base.optim: Input should be greater than 0"),
+        (("train", "methods", "base", "optim"), {"beta": 5.0}, "or train.objectives.flow_matching"),
+        (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim: Input should be greater"),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):

@@ -337,14 +337,16 @@ class MethodParams(ParamsSection):
     smooth_weight: float = Field(ge=0)  # λ_ρ (objective smooth)
     init_artifact: str
     encoder_artifact: str
-    optim: dict[str, float | int | str]  # this method's values for keys of ``train.common`` (e.g. lr, batch_size)
+    optim: dict[str, float | int | str]  # this method's values for keys of train.common or of its objective's section
 
     @model_validator(mode="after")
     def _consistent(self) -> MethodParams:
-        known = sorted(TrainCommonParams.model_fields)
+        known = sorted(set(TrainCommonParams.model_fields) | set(OBJECTIVE_SECTIONS[self.objective].model_fields))
         unknown = sorted(set(self.optim) - set(known))
         if unknown:
-            raise ValueError(f"optim: {unknown} are not keys of train.common; known: {known}")
+            raise ValueError(
+                f"optim: {unknown} are not keys of train.common or train.objectives.{self.objective}; known: {known}"
+            )
         if (self.objective == "ipo") != (self.data == "pairs"):
             raise ValueError("data: the ipo objective trains on pairs, and only it does")
         if self.objective == "smooth" and self.smooth_weight <= 0:
@@ -395,8 +397,16 @@ class IpoParams(ParamsSection):
     delta: float = Field(gt=0)  # δ' of the Huber loss
     anchor_weight: float = Field(ge=0)  # λ
     windows: int = Field(ge=1)  # |W_i|
+    window_gap: float | None = Field(gt=0)  # m: W_i only where the two rollouts are this close (None: any step)
     pairs_per_step: int = Field(ge=1)
     validation_pairs: float = Field(ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
+
+
+OBJECTIVE_SECTIONS: dict[str, type[ParamsSection]] = {
+    "flow_matching": FlowMatchingParams,
+    "smooth": SmoothParams,
+    "ipo": IpoParams,
+}
 
 
 class ObjectivesParams(ParamsSection):
@@ -429,10 +439,13 @@ class TrainParams(ParamsSection):
                 parent = self.methods[m.init]
                 if (parent.spec_input, parent.spec_location) != (m.spec_input, m.spec_location):
                     raise ValueError(f"methods.{name}.spec_input: Stage 2 must keep the spec pathway of {m.init!r}")
-            try:  # the merge itself is lvla.train.settings.optimisation; here only its values are checked
-                TrainCommonParams.model_validate(self.common.model_dump() | m.optim)
-            except ValidationError as err:
-                raise ValueError(f"methods.{name}.optim: {err.errors()[0]['msg']}") from None
+            section = getattr(self.objectives, m.objective)
+            for shared in (self.common, section):  # the merge itself is lvla.train.settings; here only the values
+                own = {k: v for k, v in m.optim.items() if k in type(shared).model_fields}
+                try:
+                    type(shared).model_validate(shared.model_dump() | own)
+                except ValidationError as err:
+                    raise ValueError(f"methods.{name}.optim: {err.errors()[0]['msg']}") from None
         return self
 
 

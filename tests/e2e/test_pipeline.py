@@ -97,6 +97,11 @@ def test_a_method_optim_override_stales_that_method_only(ran_repo):
     assert ran_repo.stale() == {"train@stl_sft", "report"}
 
 
+def test_a_stage_2_objective_override_stales_that_method_only(ran_repo):
+    ran_repo.set_param("train.methods.logic_vla.optim", {"beta": 5.0, "anchor_weight": 2.0})
+    assert ran_repo.stale() == {"train@logic_vla", "report"}  # the other IPO methods keep train.objectives.ipo
+
+
 def test_a_code_change_stales_every_stage_that_imports_it_and_no_other(ran_repo):
     seeds = ran_repo.path / "src/lvla/seeds.py"
     seeds.write_text(seeds.read_text() + "\n# a changed line\n")

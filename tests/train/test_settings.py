@@ -5,7 +5,8 @@ from __future__ import annotations
 import copy
 
 from lvla import config
-from lvla.train.settings import optimisation
+from lvla.train.objectives import ObjectiveConfig
+from lvla.train.settings import objective_settings, optimisation
 from tests.defaults import PARAMS
 
 
@@ -17,3 +18,16 @@ def test_a_method_overrides_train_common_for_itself_only():
     assert (sft.lr, sft.batch_size, sft.warmup) == (1e-5, 7, train.common.warmup)
     smooth = optimisation(train.common, train.methods["smooth_1x"])
     assert vars(smooth) == train.common.model_dump() | train.methods["smooth_1x"].optim
+
+
+def test_a_stage_2_method_overrides_its_objective_for_itself_only():
+    data = copy.deepcopy(PARAMS.model_dump(mode="json"))
+    data["train"]["methods"]["logic_vla"]["optim"] = {"lr": 3e-5, "beta": 5.0, "anchor_weight": 2.0}
+    train = config.validate(data).train
+    own = ObjectiveConfig.from_params(train, "logic_vla")
+    assert (own.ipo_beta, own.anchor_weight, own.ipo_margin) == (5.0, 2.0, train.objectives.ipo.margin)
+    assert optimisation(train.common, train.methods["logic_vla"]).lr == 3e-5
+    other = ObjectiveConfig.from_params(train, "prompt_logic_vla")
+    assert (other.ipo_beta, other.anchor_weight) == (train.objectives.ipo.beta, train.objectives.ipo.anchor_weight)
+    ipo = objective_settings(train.objectives.ipo, train.methods["logic_vla"])
+    assert vars(ipo) == train.objectives.ipo.model_dump() | {"beta": 5.0, "anchor_weight": 2.0}

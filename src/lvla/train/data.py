@@ -62,6 +62,17 @@ class Demonstrations:
         """Rendered decision steps of a trajectory's flight (before it rests at its last sample)."""
         return [s for s in self._steps[traj_id] if s < len(self.positions[traj_id])]
 
+    def comparable_steps(self, pos: int, neg: int, max_gap: float | None) -> list[int]:
+        """Candidates for W_i: the satisfying rollout's flight steps where the violating one is within ``max_gap``
+        metres (None: every flight step), or the closest step if none is. a⁻ is scored in the context o⁺, as an
+        offset from p⁺_τ, so far from p⁺_τ it lies outside anything the policy was trained on."""
+        steps = self.flight_steps_of(pos)
+        if max_gap is None:
+            return steps
+        gaps = [float(np.linalg.norm(self.position_at(neg, s) - self.position_at(pos, s))) for s in steps]
+        near = [s for s, g in zip(steps, gaps, strict=True) if g <= max_gap]
+        return near or [steps[int(np.argmin(gaps))]]
+
     def position_at(self, traj_id: int, step: int) -> np.ndarray:
         """(3,): the position at ``step``, the final state held past the end."""
         pos = self.positions[traj_id]

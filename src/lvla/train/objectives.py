@@ -20,7 +20,7 @@ from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.train.data import Demonstrations, pair_windows
 from lvla.train.losses import ipo_objective, one_step_actions, smooth_robustness_pairs, spliced_episodes
-from lvla.train.settings import optimisation
+from lvla.train.settings import objective_settings, optimisation
 
 
 @dataclass(frozen=True)
@@ -37,19 +37,21 @@ class ObjectiveConfig:
     anchor_weight: float | None  # λ
     windows: int | None  # |W_i|
     pairs_per_step: int | None
+    window_gap: float | None  # m: W_i only where ‖p⁻_τ − p⁺_τ‖ ≤ this (None: any flight step)
 
     @classmethod
     def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
-        """For method ``name``: its ``train.common`` values (with its ``optim`` overrides), its own
-        ``train.objectives.<objective>`` section (the only one its stage depends on) and its ``train.methods`` entry."""
+        """For method ``name``: its ``train.common`` values and its own ``train.objectives.<objective>`` section
+        (the only one its stage depends on), each with its ``optim`` overrides, and its ``train.methods`` entry."""
         method = train.methods[name]
         common = optimisation(train.common, method)
-        beta = train.objectives.smooth.beta if method.objective == "smooth" else None
-        ipo = train.objectives.ipo if method.objective == "ipo" else None
+        smooth = objective_settings(train.objectives.smooth, method) if method.objective == "smooth" else None
+        beta = smooth.beta if smooth else None
+        ipo = objective_settings(train.objectives.ipo, method) if method.objective == "ipo" else None
         fields = (
-            (ipo.beta, ipo.margin, ipo.delta, ipo.anchor_weight, ipo.windows, ipo.pairs_per_step)
+            (ipo.beta, ipo.margin, ipo.delta, ipo.anchor_weight, ipo.windows, ipo.pairs_per_step, ipo.window_gap)
             if ipo
-            else (None,) * 6
+            else (None,) * 7
         )
         return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields)
 
@@ -126,7 +128,7 @@ def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s
     pos_traj, steps, formulas, neg_traj = [], [], [], []
     for pos, neg, formula in pairs:
         # W_i: steps of the satisfying rollout's flight, where the two rollouts of a pair can still differ.
-        for step in pair_windows(demos.flight_steps_of(int(pos)), s.windows, generator):
+        for step in pair_windows(demos.comparable_steps(int(pos), int(neg), s.window_gap), s.windows, generator):
             pos_traj.append(int(pos)), steps.append(step), neg_traj.append(int(neg))
             formulas.append(demos.formulas[int(formula)])
     batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)

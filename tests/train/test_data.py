@@ -1,0 +1,37 @@
+"""The demonstrations' lookups that the objectives draw from (lvla.train.data)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from lvla.models.processor import Processor
+from lvla.train.objectives import pair_batch
+from tests.defaults import objective_config
+from tests.train.toy import NORM, config, demonstrations
+
+DEVICE = torch.device("cpu")
+
+
+@pytest.mark.parametrize(("max_gap", "steps"), [(None, [0, 10, 20]), (1.0, [0, 10]), (0.5, [0])])
+def test_comparable_steps_keep_the_steps_where_the_violating_rollout_is_near(max_gap, steps):
+    # toy rollouts 1 and 0 start together; at step s they are s / 29 · ‖(2.0, 0, 0.2)‖ apart: 0, 0.693, 1.386 m
+    assert demonstrations().comparable_steps(1, 0, max_gap) == steps
+
+
+def test_comparable_steps_fall_back_to_the_closest_step():
+    demos = demonstrations()
+    demos.positions[0] = demos.positions[1] + np.array([0.0, 0.0, 3.0])  # 3 m above rollout 1 ...
+    demos.positions[0][10, 2] -= 1.0  # ... but 2 m at step 10
+    assert demos.comparable_steps(1, 0, 0.5) == [10]
+
+
+def test_pair_windows_lie_where_the_rollouts_are_comparable():
+    demos, cfg = demonstrations(), config()
+    s = objective_config(windows=2, pairs_per_step=1, window_gap=0.5)
+    generator = torch.Generator().manual_seed(0)
+    batch, *_ = pair_batch(Processor(cfg, NORM), demos, np.array([[1, 0, 0]]), s, generator, DEVICE)
+    # both windows are step 0 (the only step within 0.5 m), drawn with replacement: rollout 1's frame at 0 twice
+    frame = demos.ego[demos.frame_index[(1, 0)]]
+    np.testing.assert_array_equal(batch["ego"].numpy()[:, 0, 0], np.stack([frame, frame])[:, 0, 0])
