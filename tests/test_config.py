@@ -80,9 +80,11 @@ def test_wrong_type_names_the_dotted_key(path):
         (("scenes", "max_resamples"), 0, "scenes.max_resamples: Input should be greater than or equal to 1"),
         (("formulas", "thresholds", "z"), [0.2, 5.0], "formulas.thresholds.z: [0.2, 5.0] must lie inside the room"),
         (("train", "methods", "base", "optim"), {"learning_rate": 1e-3}, "optim: ['learning_rate'] are not keys"),
-        (("train", "methods", "base", "optim"), {"lr": -1.0}, "methods.base.optim: Input should be greater than 0"),
+        (("train", "methods", "base", "optim"), {"lr": -1.0}, "methods.base.optim.lr: Input should be greater than 0"),
+        (("train", "methods", "base", "optim"), {"batch_size": "64"}, "optim.batch_size: Input should be a valid int"),
         (("train", "methods", "base", "optim"), {"beta": 5.0}, "or train.objectives.flow_matching"),
-        (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim: Input should be greater"),
+        (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim.beta: Input should be greater"),
+        (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "logic_vla.optim.windows: Input should be a valid"),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):

@@ -442,10 +442,12 @@ class TrainParams(ParamsSection):
             section = getattr(self.objectives, m.objective)
             for shared in (self.common, section):  # the merge itself is lvla.train.settings; here only the values
                 own = {k: v for k, v in m.optim.items() if k in type(shared).model_fields}
-                try:
-                    type(shared).model_validate(shared.model_dump() | own)
+                try:  # strict: training receives the value as written, so "8" or 4.0 for an int must fail here
+                    type(shared).model_validate(shared.model_dump() | own, strict=True)
                 except ValidationError as err:
-                    raise ValueError(f"methods.{name}.optim: {err.errors()[0]['msg']}") from None
+                    first = err.errors()[0]
+                    key = ".".join(map(str, first["loc"]))
+                    raise ValueError(f"methods.{name}.optim.{key}: {first['msg']} (got {first['input']!r})") from None
         return self
 
 
