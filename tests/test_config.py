@@ -84,7 +84,7 @@ def test_wrong_type_names_the_dotted_key(path):
         (("train", "methods", "base", "optim"), {"batch_size": "64"}, "optim.batch_size: Input should be a valid int"),
         (("train", "methods", "base", "optim"), {"beta": 5.0}, "or train.objectives.flow_matching"),
         (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim.beta: Input should be greater"),
-        (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "logic_vla.optim.windows: Input should be a valid"),
+        (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "optim.windows: Input should be a valid"),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):

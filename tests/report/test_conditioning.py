@@ -30,3 +30,6 @@ def test_rows_follow_split_then_method_order_and_hold_the_gap(tmp_path):
     assert (frame.loc[("Seen", "π0.5 (base)"), "gap (points)"]) == 0.0
     md, csv = write_conditioning(frame, tmp_path)
     assert "Logic-VLA" in md.read_text() and len(pd.read_csv(csv)) == 4
+    frame.loc[("Seen", "Logic-VLA"), "McNemar p"] = 0.000123
+    md, csv = write_conditioning(frame, tmp_path)
+    assert "| 0.000123 |" in md.read_text() and pd.read_csv(csv)["McNemar p"].min() == pytest.approx(0.000123)

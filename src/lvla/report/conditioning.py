@@ -37,6 +37,7 @@ def conditioning_frame(own: Mapping[str, pd.DataFrame], swapped: Mapping[str, pd
 def write_conditioning(frame: pd.DataFrame, folder: Path) -> list[Path]:
     """``conditioning.md`` and ``conditioning.csv`` under ``folder`` (ours only: the paper has no such table)."""
     md, csv = Path(folder) / "conditioning.md", Path(folder) / "conditioning.csv"
-    write_text(f"**{TITLE}**\n\n" + markdown(frame), md)
-    write_text(frame.reset_index().to_csv(index=False, float_format="%.4f"), csv)
+    shown = frame.assign(**{COLUMNS[-1]: frame[COLUMNS[-1]].map(lambda p: f"{p:.3g}")})  # p < 0.005 is not 0.00
+    write_text(f"**{TITLE}**\n\n" + markdown(shown), md)
+    write_text(frame.reset_index().to_csv(index=False, float_format="%.6g"), csv)
     return [md, csv]
