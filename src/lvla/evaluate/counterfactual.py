@@ -1,7 +1,8 @@
 """The swapped-formula counterfactual: does the policy read the formula it is given?
 
 Each entry is rolled out a second time with the same initial states, seeds and instruction, but the policy is
-given the formula of another entry of the same split (seeded by the entry alone), and the rollout is scored on
+given the formula of another entry of the same split (drawn from the split's sorted formula pool with a seed of
+the entry: the same for every method, though adding entries to a split can change it), and the rollout is scored on
 the entry's *own* formula. A policy that conditions on φ satisfies its own formula more often when given it than
 when given another, so STL Sat(true φ) − STL Sat(swapped φ), paired on (entry, initial state), measures how much
 of its satisfaction comes from reading φ. An STL-blind policy flies identical rollouts both times: its gap is 0.
