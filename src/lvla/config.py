@@ -337,7 +337,7 @@ class MethodParams(ParamsSection):
     smooth_weight: float = Field(ge=0)  # λ_ρ (objective smooth)
     init_artifact: str
     encoder_artifact: str
-    optim: dict[str, float | int | str]  # this method's values for keys of train.common or of its objective's section
+    optim: dict[str, float | int | str | None]  # this method's values of train.common or objective keys
 
     @model_validator(mode="after")
     def _consistent(self) -> MethodParams:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 
+import pytest
+
 from lvla import config
 from lvla.train.objectives import ObjectiveConfig
 from lvla.train.settings import objective_settings, optimisation
@@ -31,3 +33,15 @@ def test_a_stage_2_method_overrides_its_objective_for_itself_only():
     assert (other.ipo_beta, other.anchor_weight) == (train.objectives.ipo.beta, train.objectives.ipo.anchor_weight)
     ipo = objective_settings(train.objectives.ipo, train.methods["logic_vla"])
     assert vars(ipo) == train.objectives.ipo.model_dump() | {"beta": 5.0, "anchor_weight": 2.0}
+
+
+def test_a_method_can_set_an_optional_objective_key_back_to_null():
+    data = copy.deepcopy(PARAMS.model_dump(mode="json"))
+    data["train"]["objectives"]["ipo"]["window_gap"] = 1.0
+    data["train"]["methods"]["logic_vla"]["optim"] = {"window_gap": None}
+    train = config.validate(data).train
+    assert ObjectiveConfig.from_params(train, "logic_vla").window_gap is None
+    assert ObjectiveConfig.from_params(train, "prompt_logic_vla").window_gap == 1.0
+    data["train"]["methods"]["logic_vla"]["optim"] = {"lr": None}
+    with pytest.raises(config.ParamsError, match="optim.lr"):
+        config.validate(data)
