@@ -185,3 +185,10 @@ def test_loaded_params_are_the_file_values_unchanged():
     for profile in (None, *sorted((ROOT / "profiles").glob("*.yaml"))):
         data = BASE if profile is None else config.merge(BASE, yaml.safe_load(profile.read_text()))
         assert config.load(ROOT / "params.yaml", profile).model_dump(mode="json") == data
+
+
+def test_an_exponent_without_a_dot_is_a_number_as_dvc_reads_it(tmp_path):
+    # `dvc exp run -S +train.methods.logic_vla.optim.lr=3e-5` writes `lr: 3e-05`, which YAML 1.1 reads as text
+    path = tmp_path / "p.yaml"
+    path.write_text("a: 3e-05\nb: 1.5E+2\nc: -2e3\nd: 1e\ne: '3e-05'\nf: 10\n")
+    assert config.read_yaml(path) == {"a": 3e-05, "b": 150.0, "c": -2000.0, "d": "1e", "e": "3e-05", "f": 10}

@@ -593,6 +593,16 @@ def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:
     return list(model.model_fields)
 
 
+class _Loader(yaml.SafeLoader):
+    """The safe loader, reading ``3e-05`` as a float as YAML 1.2 does: PyYAML (YAML 1.1) wants a dot and reads it
+    as text, while DVC (a YAML 1.2 reader) and ``dvc exp run -S …=3e-5``, which writes it so, take it as a number."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789")
+)
+
+
 def read_yaml(path: Path) -> Any:
     """Read a YAML file with the safe loader, with a clear error for a missing or malformed file."""
     try:
@@ -600,7 +610,7 @@ def read_yaml(path: Path) -> Any:
     except FileNotFoundError:
         raise ParamsError(f"{path}: no such params file") from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as err:
         raise ParamsError(f"{path}: not valid YAML: {err}") from None
 
