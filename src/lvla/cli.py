@@ -236,9 +236,8 @@ def _diagnose(args: argparse.Namespace) -> int:
         if not set(parts) <= set(PARTS):
             raise ParamsError(f"--parts: unknown {sorted(set(parts) - set(PARTS))}; choose from {', '.join(PARTS)}")
         checkpoint = Path(args.checkpoint) if args.checkpoint else Path(args.models) / f"{args.method}.pt"
-        options = Options(
-            parts, parse_variants(args.variants), args.n_entries, args.openloop_frames or None, args.per_task
-        )
+        options = Options(parts, parse_variants(args.variants), args.n_entries, args.openloop_frames or None,
+                          args.per_task, args.split)  # fmt: skip
         diagnose_policy(args.method, checkpoint, paths, params, options, out)
         return 0
     from lvla.errors import ArtifactError
@@ -251,12 +250,13 @@ def _diagnose(args: argparse.Namespace) -> int:
         raise ArtifactError(f"no snapshots in {folder}: stage 'train@{args.method}' writes them; run "
                             f"`dvc repro train@{args.method}`")  # fmt: skip
     t = params.tracking
-    logged = {"method": args.method, "entries": args.n_entries or "all", "seed": params.seed, "rate_hz": params.rate_hz,
+    logged = {"method": args.method, "entries": args.n_entries or "all", "split": args.split or "all",
+              "seed": params.seed, "rate_hz": params.rate_hz,
               "eval": params.eval.model_dump(mode="json"), "sim": params.sim.model_dump(mode="json"),
               "monitor": {"episode_steps": params.monitor.episode_steps}}  # fmt: skip
     with stage_tracker(f"diagnose_curve@{args.method}", logged, uri=t.uri, experiment=t.experiment,
                        enabled=t.enabled) as tracker:  # fmt: skip
-        diagnose_curve(args.method, snapshots, paths, params, tracker, args.n_entries, out)
+        diagnose_curve(args.method, snapshots, paths, params, tracker, args.n_entries, out, split=args.split)
     return 0
 
 
@@ -279,6 +279,7 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
             metavar="N",
             help="evaluation entries, round-robin over task families (default: all, as eval@<method>)",
         )
+        p.add_argument("--split", help="only this evaluation split's entries, e.g. seen (choose settings on Seen)")
         for name, default in {**ARTIFACT_DEFAULTS, **DIAGNOSE_DEFAULTS}.items():  # --entries-file: the entries table
             flag = "entries-file" if name == "entries" else name
             p.add_argument(f"--{flag}", dest=name, default=default, help=f"(default: {default})")

@@ -130,3 +130,11 @@ def test_entry_subset_is_round_robin_over_families():
     picked = entry_subset(ins, 3)
     assert {env: [e.entry_id for e in es] for env, es in picked.items()} == {0: [1, 3], 1: [4]}
     assert entry_subset(ins, None) is ins.entries
+    from dataclasses import replace
+
+    mixed = inputs({}, {0: [_entry(1, 1), replace(_entry(2, 1), split="unseen_parameter")], 1: [_entry(4, 1)]})
+    only = entry_subset(mixed, None, "unseen_parameter")
+    assert {env: [e.entry_id for e in es] for env, es in only.items()} == {0: [2]}  # warehouse 1 has none
+    assert {env: [e.entry_id for e in es] for env, es in entry_subset(mixed, 1, "seen").items()} == {0: [1]}
+    with pytest.raises(ParamsError, match="no evaluation entries of split 'unseen'; known: seen, unseen_parameter"):
+        entry_subset(mixed, None, "unseen")

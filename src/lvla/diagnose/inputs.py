@@ -15,6 +15,7 @@ import numpy as np
 from lvla.artifacts import read_table
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
 from lvla.curate.tables import DEMOS_SCHEMA
+from lvla.errors import ParamsError
 from lvla.evaluate.entries import read_entries
 from lvla.evaluate.rollout import Entry
 from lvla.scenes.mjcf import read_mjcf
@@ -69,10 +70,17 @@ def read_inputs(envs: Path, tasks: Path, trajectories: Path, entries: Path, bank
     return Inputs(scenes, read_demos(trajectories, scenes), per_env, {e: read_mjcf(mjcf, e) for e in scenes.warehouses})
 
 
-def entry_subset(inputs: Inputs, n: int | None) -> dict[int, list[Entry]]:
-    """``n`` entries (all for None), taken round-robin over the task families in entry-id order, by warehouse
-    in the eval's order; the same ``n`` always gives the same entries."""
+def entry_subset(inputs: Inputs, n: int | None, split: str | None = None) -> dict[int, list[Entry]]:
+    """``n`` entries (all for None) of ``split`` (all splits for None), taken round-robin over the task families
+    in entry-id order, by warehouse in the eval's order; the same ``n`` and split always give the same entries.
+    A split alone is how a setting is chosen on Seen at a third of the cost."""
     per_env = inputs.entries
+    if split is not None:
+        known = sorted({e.split for es in per_env.values() for e in es})
+        if split not in known:
+            raise ParamsError(f"--split: no evaluation entries of split {split!r}; known: {', '.join(known)}")
+        per_env = {env: [e for e in es if e.split == split] for env, es in per_env.items()}
+        per_env = {env: es for env, es in per_env.items() if es}
     if n is None:
         return per_env
     queues: dict[str, list[tuple[int, int]]] = {}

@@ -48,13 +48,15 @@ class DiagnosePaths:
 
 @dataclass(frozen=True)
 class Options:
-    """What to run: the parts, counterfactual variants, entries (None: all), open-loop frames and probe frames."""
+    """What to run: the parts, counterfactual variants, entries (None: all) and their split (None: all), open-loop
+    frames and probe frames."""
 
     parts: tuple[str, ...] = PARTS
     variants: tuple[Variant, ...] = ()
     entries: int | None = None
     frames: int | None = 2400
     probe_per_task: int = 5
+    split: str | None = None
 
 
 def _frames(paths: DiagnosePaths, params: Any, inputs: Inputs, policy) -> tuple:
@@ -115,7 +117,7 @@ def diagnose_policy(method: str, checkpoint: Path, paths: DiagnosePaths, params:
             tau0 = tau0_keys(demos, allowed, options.probe_per_task, seed)
             part("probe", lambda: probe(policy, processor, demos, inputs.demos, inputs.scenes, tau0,
                                         _formulas(formula_of, tau0), seed), printout.probe_lines)  # fmt: skip
-    per_env = entry_subset(inputs, options.entries)
+    per_env = entry_subset(inputs, options.entries, options.split)
     reference = demo_reference(inputs.demos, cfg.eval.episode_steps, cfg.eval.sim.rate_hz)
     if "closed" in options.parts:
         part("closedloop", lambda: _closed(policy, processor, inputs, per_env, cfg, reference, paths, out),
@@ -154,11 +156,12 @@ def _closed(policy, processor, inputs: Inputs, per_env: dict, cfg: DiagnoseConfi
 
 def diagnose_curve(method: str, snapshots: list[Path], paths: DiagnosePaths, params: Any, tracker: Tracker,
                    entries: int | None = None, out: Path | None = None,
-                   echo: Callable[[str], None] = print) -> dict:  # fmt: skip
-    """The closed-loop summary of every snapshot on the same ``entries`` (None: all), logged at its step."""
+                   echo: Callable[[str], None] = print, split: str | None = None) -> dict:  # fmt: skip
+    """The closed-loop summary of every snapshot on the same ``entries`` of ``split`` (None: all), logged at its
+    step."""
     cfg = DiagnoseConfig.from_params(params)
     inputs = read_inputs(paths.envs, paths.tasks, paths.trajectories, paths.entries, paths.bank, paths.mjcf)
-    per_env = entry_subset(inputs, entries)
+    per_env = entry_subset(inputs, entries, split)
     reference = demo_reference(inputs.demos, cfg.eval.episode_steps, cfg.eval.sim.rate_hz)
     echo(f"== curve of {method}: {len(snapshots)} snapshots, {sum(len(es) for es in per_env.values())} entries")
 
