@@ -45,3 +45,10 @@ def test_rows_from_dvc_exp_show_json_diff_each_experiment_against_its_baseline()
         ("lr-low", {"train.methods.logic_vla.optim.lr": 3e-5}),  # tracking.uri differs too, but changes no result
     ]
     assert rows[1].train_metrics["held_out_delta_positive_after"] == 0.7
+
+
+def test_a_key_added_to_an_empty_optim_is_the_override():
+    base = _state("abcdef0123", None, 3e-4, _split(50.0, 40.0, 5.0), 0.5)
+    base["data"]["params"]["params.yaml"]["data"]["train"]["methods"]["logic_vla"]["optim"] = {}
+    shown = [base | {"experiments": [{"revs": [_state("e1", "lr-low", 3e-5, _split(60.0, 40.0, 5.0), 0.7)]}]}]
+    assert dict(rows_from_experiments(shown, "logic_vla")[1].overrides) == {"train.methods.logic_vla.optim.lr": 3e-5}

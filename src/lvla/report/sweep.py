@@ -11,6 +11,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from lvla.mappings import flatten
+
 CHOICE_SPLIT = "seen"
 RATES = (("stl_sat", "STL Sat"), ("nl_task", "NL task"), ("collision", "collisions"))
 
@@ -64,22 +66,12 @@ def sweep_markdown(rows: Sequence[SweepRow]) -> str:
 NOT_RESULTS = ("tracking.", "orchestration.")  # params that change no result (in no stage's DVC params)
 
 
-def _flat(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, value in tree.items():
-        if isinstance(value, Mapping):
-            out |= _flat(value, f"{prefix}{key}.")
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
-
-
 def _data(state: Mapping[str, Any], path: str) -> Mapping[str, Any]:
     return ((state.get("data") or {}).get("metrics", {}).get(path) or {}).get("data") or {}
 
 
 def _params(state: Mapping[str, Any]) -> dict[str, Any]:
-    return _flat(((state.get("data") or {}).get("params", {}).get("params.yaml") or {}).get("data") or {})
+    return flatten(((state.get("data") or {}).get("params", {}).get("params.yaml") or {}).get("data") or {})
 
 
 def rows_from_experiments(shown: Sequence[Mapping[str, Any]], method: str) -> list[SweepRow]:
