@@ -12,7 +12,7 @@ from lvla.crate.bezier import bernstein, bernstein_gram, derivative_matrix, eval
 from tests.crate.checker import de_casteljau, hodograph
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=30)
 @given(st.integers(5, 8), st.floats(0.2, 4.0), st.integers(0, 10**6))
 def test_snap_closed_form_equals_integral_of_squared_fourth_derivative(d, duration, seed):
     ctrl = np.random.default_rng(seed).normal(size=d + 1)

@@ -77,7 +77,7 @@ def test_table_round_trip():
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=12, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 10**6), st.integers(0, 6), st.integers(1, 3))
 def test_random_instances_never_yield_an_inadmissible_trajectory(seed, n_obstacles, n_targets):
     instance = random_instance(np.random.default_rng(seed), n_obstacles, n_targets)

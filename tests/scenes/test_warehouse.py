@@ -49,7 +49,7 @@ def test_env_zero_summary():
     assert prefixes <= {"the top of", "the front of", "the space above"}
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2**63 - 1))
 def test_invariants_and_solvability_over_seeds(seed):
     w = _generate(seed)

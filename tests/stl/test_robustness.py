@@ -111,7 +111,7 @@ def _trajectories(seed: int, n: int, steps: int) -> np.ndarray:
 
 
 @pytest.mark.rtamt
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60)
 @given(st.lists(formulas(max_leaves=6, max_b=15), min_size=1, max_size=4), st.integers(2, 40), st.integers(0, 99))
 def test_equals_rtamt_on_random_formulas(trees, steps, seed):
     """Random trees and lengths, windows often running past the end: identical values (infinities too)."""

@@ -42,7 +42,7 @@ def test_soft_until_hand_computed():
     assert got == pytest.approx(expected, abs=1e-6)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40)
 @given(formulas(max_leaves=5, max_b=6))
 def test_approaches_exact_as_temperature_grows(f):
     rng = np.random.default_rng(0)
