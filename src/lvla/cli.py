@@ -185,6 +185,15 @@ def _timings(args: argparse.Namespace) -> int:
     return 0
 
 
+def _committed_json(rev: str, path: str) -> dict | None:
+    """``path`` as committed at ``rev`` (an experiment's commit), or None where git has no such file."""
+    import json
+    import subprocess
+
+    shown = subprocess.run(["git", "show", f"{rev}:{path}"], capture_output=True, text=True)
+    return json.loads(shown.stdout) if shown.returncode == 0 else None
+
+
 def _sweep(args: argparse.Namespace) -> int:
     """A method's sweep table (Seen only) from `dvc exp show --json` (run here unless ``--json`` names its output)."""
     import json
@@ -197,7 +206,7 @@ def _sweep(args: argparse.Namespace) -> int:
         text = Path(args.json).read_text()
     else:
         text = subprocess.run(["dvc", "exp", "show", "--json"], check=True, capture_output=True, text=True).stdout
-    rows = rows_from_experiments(json.loads(text), args.method)
+    rows = rows_from_experiments(json.loads(text), args.method, _committed_json)
     if not rows:
         raise LvlaError(f"sweep: no finished experiment evaluated {args.method!r}; run `dvc exp run --queue -S …` "
                         "and `dvc queue start`, then `dvc exp show` lists them")  # fmt: skip

@@ -52,3 +52,20 @@ def test_a_key_added_to_an_empty_optim_is_the_override():
     base["data"]["params"]["params.yaml"]["data"]["train"]["methods"]["logic_vla"]["optim"] = {}
     shown = [base | {"experiments": [{"revs": [_state("e1", "lr-low", 3e-5, _split(60.0, 40.0, 5.0), 0.7)]}]}]
     assert dict(rows_from_experiments(shown, "logic_vla")[1].overrides) == {"train.methods.logic_vla.optim.lr": 3e-5}
+
+
+def test_a_running_experiment_is_left_out_and_committed_files_give_the_intervals():
+    base = _state("abcdef0123", None, 3e-4, {"stl_sat": 50.0, "nl_task": 40.0, "collision": 5.0}, 0.5)
+    running = _state("r1", "running", 1e-5, _split(50.0, 40.0, 5.0), 0.5)
+    running["data"]["rev"] = "workspace"  # what `dvc exp show` prints for an experiment still running
+    queued = {"rev": "q", "name": "queued", "data": {"rev": "q", "params": {}, "metrics": {}}}
+    shown = [base | {"experiments": [{"revs": [running]}, {"revs": [queued]}]}]
+    committed = {
+        ("abcdef0123", "reports/metrics/logic_vla.json"): {"seen": _split(50.0, 40.0, 5.0)},
+        ("q", "reports/metrics/logic_vla.json"): {"seen": _split(50.0, 40.0, 5.0)},
+    }  # the stash: baseline's
+    rows = rows_from_experiments(shown, "logic_vla", lambda rev, path: committed.get((rev, path)))
+    assert [r.name for r in rows] == ["abcdef0 (baseline)"]  # neither the running nor the queued one
+    assert rows[0].eval_metrics["seen"]["stl_sat_ci"] == [45.0, 55.0]  # from the committed file
+    assert rows[0].train_metrics["held_out_delta_positive_after"] == 0.5  # no committed file: exp show's data
+    assert "| 50.0 | 40.0 | 5.0 |" in sweep_markdown(rows_from_experiments(shown, "logic_vla"))  # no interval known

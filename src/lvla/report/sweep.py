@@ -7,7 +7,7 @@ The Unseen splits are left out on purpose: they are for reporting, never for cho
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,6 +29,8 @@ class SweepRow:
 
 
 def _rate(split: Mapping[str, Any], key: str) -> str:
+    if f"{key}_ci" not in split:  # `dvc exp show` keeps scalar metrics only; the committed file has the interval
+        return f"{split[key]:.1f}"
     low, high = split[f"{key}_ci"]
     return f"{split[key]:.1f} [{low:.1f}, {high:.1f}]"
 
@@ -66,18 +68,34 @@ def sweep_markdown(rows: Sequence[SweepRow]) -> str:
 NOT_RESULTS = ("tracking.", "orchestration.")  # params that change no result (in no stage's DVC params)
 
 
-def _data(state: Mapping[str, Any], path: str) -> Mapping[str, Any]:
-    return ((state.get("data") or {}).get("metrics", {}).get(path) or {}).get("data") or {}
+Reader = Callable[[str, str], "Mapping[str, Any] | None"]  # (rev, path) -> the file as committed at rev
+
+
+def _data(state: Mapping[str, Any], path: str, read: Reader | None) -> Mapping[str, Any]:
+    """The metrics file at ``path`` of one state; empty where `dvc exp show` has none (a queued experiment, whose
+    stash commit still holds the baseline's files, or one that did not write it)."""
+    shown = ((state.get("data") or {}).get("metrics", {}).get(path) or {}).get("data") or {}
+    committed = read(str(state["rev"]), path) if read and shown else None
+    return shown if committed is None else committed
+
+
+def _running(state: Mapping[str, Any]) -> bool:
+    """An experiment still running: `dvc exp show` reports its temporary workspace, not a commit."""
+    return (state.get("data") or {}).get("rev") == "workspace"
 
 
 def _params(state: Mapping[str, Any]) -> dict[str, Any]:
     return flatten(((state.get("data") or {}).get("params", {}).get("params.yaml") or {}).get("data") or {})
 
 
-def rows_from_experiments(shown: Sequence[Mapping[str, Any]], method: str) -> list[SweepRow]:
+def rows_from_experiments(
+    shown: Sequence[Mapping[str, Any]], method: str, read: Reader | None = None
+) -> list[SweepRow]:
     """The rows of ``method`` from the JSON that ``dvc exp show --json`` prints (a list of commits, each with its
     experiments as ranges of states): the baseline commit first, then each finished experiment based on it.
-    An experiment's overrides are the params that differ from its baseline's, results-neutral ones left out."""
+    An experiment's overrides are the params that differ from its baseline's, results-neutral ones left out.
+    ``read(rev, path)``, where given, returns a metrics file as committed at that rev (with its intervals, which
+    `dvc exp show` drops), or None to use what `dvc exp show` printed."""
     rows = []
     for commit in shown:
         if commit.get("rev") == "workspace" or not commit.get("data"):
@@ -85,10 +103,12 @@ def rows_from_experiments(shown: Sequence[Mapping[str, Any]], method: str) -> li
         base = _params(commit)
         states = [commit] + [s for r in commit.get("experiments") or [] for s in r.get("revs", [])[:1]]
         for state in states:
-            metrics = _data(state, f"reports/metrics/{method}.json")
+            if _running(state):
+                continue  # its metrics so far are the baseline's, copied into its workspace
+            metrics = _data(state, f"reports/metrics/{method}.json", read)
             if CHOICE_SPLIT not in metrics:
                 continue  # queued, failed, or an experiment that did not evaluate this method
             changed = {k: v for k, v in _params(state).items() if base.get(k) != v and not k.startswith(NOT_RESULTS)}
             name = state.get("name") or f"{str(state['rev'])[:7]} (baseline)"
-            rows.append(SweepRow(name, changed, metrics, _data(state, f"reports/metrics/train/{method}.json")))
+            rows.append(SweepRow(name, changed, metrics, _data(state, f"reports/metrics/train/{method}.json", read)))
     return rows
