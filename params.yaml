@@ -215,7 +215,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: random, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -230,7 +230,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -240,7 +240,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}
 
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
   actions_per_query: 40      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk)
