@@ -42,10 +42,13 @@ $(STAMP): requirements.txt constraints.txt pyproject.toml
 	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, torch_geometric, lvla; assert not torch.version.cuda"
 	touch $@
 
-# DVC keeps every cache inside the project and sends no analytics.
-.dvc/.configured: $(STAMP)
+# DVC keeps every cache inside the project and sends no analytics. The site cache is also set as an
+# absolute path in the untracked config.local: a queued experiment (`dvc exp run --queue`) runs in a
+# temporary copy, where the relative path names no folder and DVC fails with "unable to open database file".
+.dvc/.configured: $(STAMP) Makefile
 	test -d .dvc || $(BIN)/dvc init --quiet
 	$(BIN)/dvc config core.site_cache_dir .dvc/site-cache
+	$(BIN)/dvc config --local core.site_cache_dir $(CURDIR)/.dvc/site-cache
 	$(BIN)/dvc config core.analytics false
 	touch $@
 

@@ -48,6 +48,17 @@ def client(root: Path) -> MlflowClient:
     return MlflowClient(tracking_uri=f"sqlite:///{root / 'mlflow.db'}")
 
 
+def test_a_dvc_experiment_run_is_tagged_with_its_name_and_baseline(
+    root: Path, client: MlflowClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("DVC_EXP_NAME", "lr3e-5")
+    monkeypatch.setenv("DVC_EXP_BASELINE_REV", "f726efe")
+    with MlflowTracker("train", {}, project_root=root) as tracker:
+        pass
+    tags = client.get_run(tracker.run_id).data.tags
+    assert tags["lvla.dvc_experiment"] == "lr3e-5" and tags["lvla.dvc_baseline"] == "f726efe"
+
+
 def test_run_records_params_metrics_tags_and_artifacts(root: Path, client: MlflowClient, tmp_path: Path) -> None:
     output = tmp_path / "summary.csv"
     output.write_text("a,b\n1,2\n")
@@ -73,6 +84,7 @@ def test_run_records_params_metrics_tags_and_artifacts(root: Path, client: Mlflo
     assert tags[STAGE_TAG] == "formulas" and tags[PARAMS_HASH_TAG] == params_hash(PARAMS)
     assert tags[COMMIT_TAG] == git_commit(root) == "unknown"  # tmp dirs are outside git
     assert tags["mlflow.runName"] == "formulas" and tags["note"] == "smoke"
+    assert "lvla.dvc_experiment" not in tags  # not inside `dvc exp run`
     history = client.get_metric_history(tracker.run_id, "loss")
     assert [(m.step, m.value) for m in history] == [(0, 1.0), (1, 0.5), (2, pytest.approx(1 / 3))]
     assert {a.path for a in client.list_artifacts(tracker.run_id)} == {"summary.csv", "report.json"}

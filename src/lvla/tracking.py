@@ -37,6 +37,9 @@ if TYPE_CHECKING:
 STAGE_TAG = "lvla.stage"
 COMMIT_TAG = "lvla.git_commit"
 PARAMS_HASH_TAG = "lvla.params_hash"
+# Inside `dvc exp run` DVC names the experiment and its baseline commit in the environment; as tags they let
+# the MLflow UI group a sweep's runs by experiment (search `tags."lvla.dvc_experiment" = 'lr3e-5'`).
+DVC_EXPERIMENT_TAGS = {"DVC_EXP_NAME": "lvla.dvc_experiment", "DVC_EXP_BASELINE_REV": "lvla.dvc_baseline"}
 ARTIFACT_DIR = "mlartifacts"
 HEALTH_TIMEOUT_S = 3.0  # http(s): how long the /health probe may take
 CONNECT_TIMEOUT_S = 20.0  # how long opening the client and experiment may take (remote stores)
@@ -267,6 +270,7 @@ class MlflowTracker:
         )
         commit, digest = git_commit(self.project_root), params_hash(self.params)
         tags = {STAGE_TAG: self.stage, COMMIT_TAG: commit, PARAMS_HASH_TAG: digest}
+        tags |= {tag: os.environ[var] for var, tag in DVC_EXPERIMENT_TAGS.items() if os.environ.get(var)}
         self.run_id = self._client.create_run(experiment_id, run_name=self.stage, tags=tags).info.run_id
         try:
             self.log_params(self.params)
