@@ -186,15 +186,16 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       delta: 1.0             # δ'
       anchor_weight: 1.0     # λ
       windows: 4             # |W_i| windows per pair
+      window_gap: null       # m: W_i only at steps where ||p- - p+|| <= this (null: any flight step)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder);
-                             # optim: the method's own values for keys of train.common (only its stage reruns)
+                             # optim: the method's own values for keys of train.common or of its objective's section (only its stage reruns)
     base:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 6000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
+       encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch (reports/sweeps/base.md)
+       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch; 9000 steps chosen on Seen (e6, reports/sweeps/base.md)
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -214,7 +215,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: random, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -229,7 +230,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -239,7 +240,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}
+       optim: {lr: 3.0e-5, window_gap: 1.0}}
 
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
   actions_per_query: 40      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk)
@@ -247,8 +248,9 @@ eval:                        # stages eval@<method>: closed-loop rollouts of eve
   confidence: 0.95
 
 report:                      # stage `report`: tables and figures, ours beside the paper's (paper/results.json)
-  comparisons:               # paired differences a − b in STL Sat on the same rollouts
+  comparisons:               # paired differences a − b in STL Sat on the same rollouts (with exact McNemar tests)
     - [logic_vla, stl_sft]
     - [logic_vla, base]
+    - [stl_sft, sft_random_encoder]   # does the pre-trained encoder matter?
   example_methods: [base, logic_vla]   # drawn over the scene, entries where the second gains most first
   rollout_examples: 3
