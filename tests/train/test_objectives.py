@@ -32,7 +32,8 @@ def _sft_samples(demos):
 
 def test_pairs_share_gamma_and_epsilon_across_windows_and_models():
     demos, cfg = demonstrations(), config()
-    s = objective_config(windows=3, pairs_per_step=3)
+    # every flight step a candidate (the default profile's logic_vla limits W_i to a 1 m gap)
+    s = objective_config(windows=3, pairs_per_step=3, window_gap=None)
     generator = torch.Generator().manual_seed(0)
     batch, a_pos, a_neg, eps, gamma = pair_batch(Processor(cfg, NORM), demos, PAIRS, s, generator, DEVICE)
     assert eps.shape == (9, cfg.chunk, 3) and gamma.shape == (9,)
