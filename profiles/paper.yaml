@@ -25,6 +25,8 @@ curate:
     unseen_parameter: 99
     unseen_structure: 56
     initial_states: 10
+eval:
+  actions_per_query: 40      # Section "Evaluation procedure": 40 actions executed before re-querying
 policy:                      # LoRA as the paper (on our small model; the paper adapts a 2B VLM)
   lora_prefix_rank: 16
   lora_expert_rank: 32

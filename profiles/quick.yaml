@@ -1,21 +1,23 @@
 # Overlay on params.yaml for people who want the whole chain, not the numbers (issue 14): the default
-# profile's data and models with shorter training and 3 initial states per entry instead of 5.
-# About 43 min on a 2-core CPU plus the install, estimated from the default run's per-stage times
-# (reports/timings.md: base 0.27 s per step at batch 64, each eval ~85 s at 5 initial states); not yet
-# timed end to end. Its numbers are not the default run's: the base is under-trained at 2000 steps
-# (Seen NL task 6.7 % at 1800 steps on the default run's learning curve).
+# profile's data and models with shorter training, 3 initial states per entry instead of 5, and the paper's
+# execution horizon (40 actions per query), which evaluates about four times faster than the default's 10.
+# Its numbers are not the default run's: the base is under-trained at 2000 steps (Seen NL task 6.7 % at 1800
+# steps on the default run's learning curve) and flies worse at 40 actions per query
+# (reports/sweeps/base.md). Timed end to end in README ("Profiles").
 curate:
   entries:
     initial_states: 3
+eval:
+  actions_per_query: 40
 train:
   methods:
     base: {steps: 2000}
-    stl_sft: {steps: 300}
-    smooth_1x: {steps: 300}
-    smooth_2x: {steps: 300}
-    logic_vla: {steps: 150}
-    sft_random_encoder: {steps: 300}
-    prompt_sft: {steps: 300}
-    prompt_logic_vla: {steps: 150}
-    action_expert_sft: {steps: 300}
-    action_expert_logic_vla: {steps: 150}
+    stl_sft: {steps: 200}
+    smooth_1x: {steps: 200}
+    smooth_2x: {steps: 200}
+    logic_vla: {steps: 100}
+    sft_random_encoder: {steps: 200}
+    prompt_sft: {steps: 200}
+    prompt_logic_vla: {steps: 100}
+    action_expert_sft: {steps: 200}
+    action_expert_logic_vla: {steps: 100}
