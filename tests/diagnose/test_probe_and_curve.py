@@ -50,6 +50,28 @@ def test_a_real_policy_sees_images_and_scene_and_a_sceneless_one_has_no_scene_pr
     assert out["swap_scene"] == {"applicable": False}
 
 
+def test_the_formula_probe_moves_an_stl_aware_chunk_and_needs_two_formulas():
+    demos, meta = frame_set()
+    keys = tau0_keys(demos, meta, per_task=1, seed=0)
+    formulas = ["always[0:10](z >= 0.5)", "eventually[0:20](x <= 3.0)"] * (len(keys) // 2) + [
+        "always[0:10](z >= 0.5)"
+    ] * (len(keys) % 2)
+    aware = replace(CFG, spec_input="graph")
+    torch.manual_seed(0)
+    policy, processor = Policy(aware).eval(), Processor(aware, NORM)
+    out = probe(policy, processor, demos, meta, scenes(), keys, formulas, seed=0)
+    assert out["swap_formula"]["frames"] == len(keys) and out["swap_formula"]["delta_k5_m"]["min"] > 0
+    # each frame is given the other formula: the probe equals sampling with the formulas exchanged by hand
+    other = ["eventually[0:20](x <= 3.0)" if f.startswith("always") else "always[0:10](z >= 0.5)" for f in formulas]
+    by_hand = np.linalg.norm(sample_chunks(policy, processor, demos, keys, other, 0)
+                             - sample_chunks(policy, processor, demos, keys, formulas, 0), axis=-1)[:, -1]  # fmt: skip
+    assert out["swap_formula"]["delta_k5_m"]["mean"] == pytest.approx(float(by_hand.mean()), abs=1e-4)
+    one = probe(policy, processor, demos, meta, scenes(), keys, [formulas[0]] * len(keys), seed=0)
+    assert one["swap_formula"] == {"applicable": False}
+    assert probe(Blind(), Processor(CFG, NORM), demos, meta, scenes(), keys, None, seed=0)["swap_formula"] == {
+        "applicable": False}  # fmt: skip
+
+
 def test_the_curve_logs_every_snapshot_at_its_step():
     summaries = {100: {"all": {"nl_task": 10.0, "collision": 50.0, "first_target_min_dist_m": {"median": 0.5}}},
                  200: {"all": {"nl_task": 20.0, "collision": None, "first_target_min_dist_m": {"n": 0}},

@@ -7,6 +7,7 @@ On τ = 0 demonstration frames, with the same flow noise, the chunk is sampled a
 * ``swap_instruction``: the instruction of another task of the same warehouse;
 * ``reach_two_reverse_two``: reach_two's instruction for reverse_two and back (the same two regions in the
   other order: only the order of the words tells them apart);
+* ``swap_formula``: another frame's formula φ (STL-aware policies only), everything else the same;
 
 and the mean |Δ chunk| at k = 39 is set against ``resample_noise``, the spread of drawing the noise again
 (what the observation does not decide). A part the policy ignores moves the chunk by exactly 0.
@@ -66,9 +67,10 @@ def probe(policy, processor, demos: Demonstrations, meta: dict[int, Demo], scene
     info = [meta[int(t)] for t in keys[:, 0]]
     k = chunk_indices(policy.cfg.chunk)[-1]
 
-    def run(subset: np.ndarray | None = None, draw: int = 0, **overrides) -> np.ndarray:
+    def run(subset: np.ndarray | None = None, draw: int = 0, given: Sequence[str] | None = None,
+            **overrides) -> np.ndarray:  # fmt: skip
         idx = np.arange(len(keys)) if subset is None else subset
-        f = [formulas[i] for i in idx] if formulas else None
+        f = [(given or formulas)[i] for i in idx] if formulas else None
         return sample_chunks(policy, processor, demos, keys[idx], f, seed, draw, **overrides)
 
     base, again = run(), run(draw=1)
@@ -106,7 +108,21 @@ def probe(policy, processor, demos: Demonstrations, meta: dict[int, Demo], scene
         noise_sub = float(np.linalg.norm(again[pick] - base[pick], axis=-1)[:, k].mean())
         out["reach_two_reverse_two"] = _shift(pred, base[pick], k, noise_sub) | {
             "ends_nearer_new_first_target": _nearer(pred, base[pick], _firsts(scenes, sub, partner), k)}  # fmt: skip
+    out["swap_formula"] = _swap_formula(run, base, formulas, k, noise, rng)
     return out
+
+
+def _swap_formula(run, base: np.ndarray, formulas: Sequence[str] | None, k: int, noise: float | None,
+                  rng: np.random.Generator) -> dict:  # fmt: skip
+    """Each frame given another frame's φ (one that differs from its own): does the chunk read the formula?"""
+    distinct = sorted(set(formulas or ()))
+    if len(distinct) < 2:
+        return {"applicable": False}
+    given = []
+    for f in formulas:
+        others = [g for g in distinct if g != f]
+        given.append(others[int(rng.integers(len(others)))])
+    return _shift(run(given=given), base, k, noise)
 
 
 def _firsts(scenes: Scenes, info: list[Demo], tasks: list[int]) -> list[np.ndarray | None]:
