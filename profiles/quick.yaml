@@ -1,9 +1,10 @@
 # Overlay on params.yaml for people who want the whole chain, not the numbers (issue 14): the default
 # profile's data and models with shorter training, 3 initial states per entry instead of 5, and the paper's
-# execution horizon (40 actions per query), which evaluates about four times faster than the default's 10.
+# execution horizon (40 actions per query), whose rollouts run about four times faster than at the default 10.
 # Its numbers are not the default run's: the base is under-trained at 2000 steps (Seen NL task 6.7 % at 1800
 # steps on the default run's learning curve) and flies worse at 40 actions per query
-# (reports/sweeps/base.md). Timed end to end in README ("Profiles").
+# (reports/sweeps/base.md). `make repro PROFILE=quick` on a fresh clone of this 2-core machine: 35 min 45 s
+# including the install.
 curate:
   entries:
     initial_states: 3

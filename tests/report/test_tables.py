@@ -88,6 +88,19 @@ def test_verdict_follows_the_numbers():
     assert verdict(worse).startswith("Our run reproduces one")
 
 
+def test_the_smooth_finding_needs_the_whole_chain_in_order():
+    sat = {"base": 40, "stl_sft": 60, "smooth_1x": 62, "smooth_2x": 75, "logic_vla": 80}
+    ordered = _metrics(sat, {"base": 90, "stl_sft": 80, "smooth_1x": 80, "smooth_2x": 50, "logic_vla": 88})
+    assert finding_smooth(ordered)[0]  # ties along the chain still count as ordered
+    # Smooth 1x completing more tasks than STL-SFT breaks the chain, though 2x trades against STL-SFT
+    broken = _metrics(sat, {"base": 90, "stl_sft": 70, "smooth_1x": 78, "smooth_2x": 50, "logic_vla": 88})
+    holds, text = finding_smooth(broken)
+    assert not holds and "NL task 70.0 → 78.0 → 50.0%" in text
+    lower_sat = _metrics(sat | {"smooth_1x": 55}, {"base": 90, "stl_sft": 80, "smooth_1x": 70, "smooth_2x": 50,
+                                                   "logic_vla": 88})  # fmt: skip
+    assert not finding_smooth(lower_sat)[0]
+
+
 def test_figures_are_written(tmp_path):
     rng = np.random.default_rng(0)
     rollouts = {m: pd.DataFrame({"split": np.repeat(SPLITS, 10), "rho": rng.normal(size=30)}) for m in METHODS[:3]}

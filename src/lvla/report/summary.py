@@ -4,8 +4,9 @@ The paper's two findings (Table I), checked on every split:
 
 1. Logic-VLA has the highest STL satisfaction of the five compared methods, with NL task success
    near the base policy's (within ``TASK_TOLERANCE`` points);
-2. smooth robust semantics trade task success for satisfaction: Smooth 2× satisfies more than
-   STL-SFT and completes fewer tasks, and doubling λ_ρ moves both further.
+2. smooth robust semantics trade task success for satisfaction along the whole chain STL-SFT → Smooth 1× →
+   Smooth 2× (λ_ρ = 0, 1, 2): each step satisfies at least as many formulas and completes at most as many tasks,
+   and Smooth 2× differs from STL-SFT in both (the paper: 61.7 → 76.2 → 78.8 % and 87.2 → 68.5 → 45.0 % on Seen).
 """
 
 from __future__ import annotations
@@ -50,8 +51,9 @@ def finding_smooth(metrics: Mapping) -> tuple[bool, str]:
     for split in SPLITS:
         sft, s1, s2 = (metrics[m][split] for m in ("stl_sft", "smooth_1x", "smooth_2x"))
         trade = s2["stl_sat"] > sft["stl_sat"] and s2["nl_task"] < sft["nl_task"]
-        monotone = s2["stl_sat"] >= s1["stl_sat"] and s2["nl_task"] <= s1["nl_task"]
-        holds &= trade and monotone
+        sat_order = sft["stl_sat"] <= s1["stl_sat"] <= s2["stl_sat"]
+        task_order = sft["nl_task"] >= s1["nl_task"] >= s2["nl_task"]
+        holds &= trade and sat_order and task_order
         sat = " → ".join(f"{m['stl_sat']:.1f}" for m in (sft, s1, s2))
         task = " → ".join(f"{m['nl_task']:.1f}" for m in (sft, s1, s2))
         parts.append(f"{SPLIT_NAMES[split]}: STL Sat {sat}%, NL task {task}%")
