@@ -244,7 +244,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
 
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
   actions_per_query: 10      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk);
-                             # 10 chosen on Seen for base (reports/sweeps/execution_horizon.md); the paper executes 40
+                             # 10 chosen on Seen for base (reports/sweeps/base.md, "Execution horizon"); the paper executes 40
   bootstrap_resamples: 2000  # percentile bootstrap of every rate
   confidence: 0.95
 

@@ -5,7 +5,7 @@ The paper's two findings (Table I), checked on every split:
 1. Logic-VLA has the highest STL satisfaction of the five compared methods, with NL task success
    near the base policy's (within ``TASK_TOLERANCE`` points);
 2. smooth robust semantics trade task success for satisfaction along the whole chain STL-SFT → Smooth 1× →
-   Smooth 2× (λ_ρ = 0, 1, 2): each step satisfies at least as many formulas and completes at most as many tasks,
+   Smooth 2× (λ_ρ = 0, λ, 2λ): each step satisfies at least as many formulas and completes at most as many tasks,
    and Smooth 2× differs from STL-SFT in both (the paper: 61.7 → 76.2 → 78.8 % and 87.2 → 68.5 → 45.0 % on Seen).
 """
 
