@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from lvla.diagnose.supervision import (
+    at_step,
+    formula_coverage,
     formula_r2,
     gap_table,
     pair_scale,
@@ -67,6 +69,7 @@ def test_supervision_counts_every_window_and_d_plus_sample():
     out = supervision([(1, 2)], d_plus, positions, stride=10, chunk=2, normalizer=NORM, seed=0)
     assert out["windows"] == 4 and out["d_plus"]["samples"] == 3 and out["d_plus"]["contexts"] == 1
     assert out["d_plus"]["formula_r2"] == pytest.approx(1.0)  # one rollout per formula: R² is 1 (hence the baseline)
+    assert out["d_plus"]["tau0"]["samples"] == 2 and out["d_plus"]["combinations"] == 2
     assert quantiles(np.arange(101.0)) == {"q50": 50.0, "q90": 90.0, "q99": 99.0, "max": 100.0}
 
 
@@ -78,3 +81,17 @@ def test_window_gap_keeps_near_windows_or_each_pairs_closest():
     (row,) = gap_table(scale, [0.5])
     assert (row["windows_kept"], row["pairs_within"]) == (pytest.approx(0.4), 0.5)
     assert (row["neg_q50"], row["neg_beyond_5_sigma"]) == (pytest.approx(3.5), 0.5)  # a⁻ rms 1 and 6 kept
+
+
+def test_tau0_r2_counts_only_the_first_window():
+    samples = _rows((0, 0), [(1, 0.0), (2, 2.0)]) + _rows((0, 10), [(1, 0.0), (1, 2.0), (2, 1.0)])
+    assert [x[0] for x in at_step(samples, 0)] == [(0, 0), (0, 0)]
+    assert formula_r2(at_step(samples, 0)) == (pytest.approx(1.0), 1)
+
+
+def test_formula_coverage_counts_groups_formulas_and_combinations():
+    # φ5 labels groups 0 and 1 (twice in group 0), φ6 group 0 only: 2 groups, 2 formulas, 3 combinations.
+    rows = [(1, 5, 0), (2, 5, 0), (3, 5, 1), (1, 6, 0)]
+    d_plus = [{"traj_id": t, "formula_id": f, "group_id": g} for t, f, g in rows]
+    assert formula_coverage(d_plus) == {"groups": 2, "formulas": 2, "combinations": 3,
+                                        "groups_per_formula_median": 1.5, "groups_per_formula_max": 2}  # fmt: skip

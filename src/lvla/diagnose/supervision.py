@@ -11,6 +11,9 @@
   around the context mean) and the rest; R² = between / total is the share of the label a policy could
   predict from φ. With few rollouts per formula R² is biased upwards, so it is printed beside the same
   statistic with the formulas shuffled within each context (seeded): the gap between them is the information.
+  It is also given at τ = 0 alone, where a group's rollouts start alike and only φ can say which to follow.
+* **φ-contrast in D⁺**: how many (group, φ) combinations the formula's meaning must be learnt from, and in how
+  many groups each formula labels rollouts.
 """
 
 from __future__ import annotations
@@ -133,6 +136,30 @@ def d_plus_samples(rows: Iterable[Mapping], offset_at) -> list[Sample]:
             for r in rows for s in r["window_starts"]]  # fmt: skip
 
 
+def at_step(samples: Sequence[Sample], step: int) -> list[Sample]:
+    """The samples of window start ``step`` (τ = 0: where a group's rollouts are observed alike, so only φ
+    can tell the policy which of them to follow)."""
+    return [x for x in samples if x[0][1] == step]
+
+
+def formula_coverage(d_plus: Sequence[Mapping]) -> dict[str, float]:
+    """How much φ-contrast D⁺ holds: its comparable groups, formulas and (group, φ) combinations, and in how
+    many groups each formula is a label (a formula seen in one group teaches its meaning by one contrast)."""
+    per_formula: dict[int, set[int]] = {}
+    for r in d_plus:
+        per_formula.setdefault(int(r["formula_id"]), set()).add(int(r["group_id"]))
+    groups = [len(g) for g in per_formula.values()]
+    return {"groups": len({int(r["group_id"]) for r in d_plus}), "formulas": len(per_formula),
+            "combinations": int(sum(groups)), "groups_per_formula_median": float(np.median(groups)) if groups else 0.0,
+            "groups_per_formula_max": int(max(groups, default=0))}  # fmt: skip
+
+
+def _information(samples: Sequence[Sample], seed: int) -> dict:
+    r2, contexts = formula_r2(samples)
+    shuffled, _ = formula_r2(shuffled_within_contexts(samples, seed))
+    return {"samples": len(samples), "contexts": contexts, "formula_r2": r2, "shuffled_r2": shuffled}
+
+
 def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], positions: Mapping[int, np.ndarray],
                 stride: int, chunk: int, normalizer: Normalizer, seed: int) -> dict:  # fmt: skip
     """Both measurements on the curated data: pair scale over every (pair, flight step at ``stride``), and the
@@ -144,15 +171,15 @@ def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], pos
     flight = {t: list(range(0, len(p), stride)) for t, p in positions.items()}  # render's flight frames
     scale = pair_scale(pairs, flight, position_at, chunk_at, normalizer)
     samples = d_plus_samples(d_plus, lambda t, s: chunk_at(t, s) - position_at(t, s))
-    r2, contexts = formula_r2(samples)
-    shuffled, _ = formula_r2(shuffled_within_contexts(samples, seed))
     return {
         "pairs": len(pairs),
         "windows": len(scale["gap"]),
         **{k: quantiles(scale[k]) for k in ("rms_pos", "rms_neg", "gap")},
         "neg_beyond_5_sigma": float((scale["rms_neg"] > 5).mean()),
         "by_window_gap": gap_table(scale, WINDOW_GAPS),
-        "d_plus": {"samples": len(samples), "contexts": contexts, "formula_r2": r2, "shuffled_r2": shuffled},
+        "d_plus": _information(samples, seed)
+        | {"tau0": _information(at_step(samples, 0), seed)}
+        | formula_coverage(d_plus),
     }
 
 
@@ -169,4 +196,9 @@ def supervision_lines(s: dict) -> list[str]:
               f"q99 {r['neg_q99']:.2f}, beyond 5σ {100 * r['neg_beyond_5_sigma']:.1f}%" for r in s["by_window_gap"]),
             f"D⁺: {d['samples']} (rollout, formula, window) samples, {d['contexts']} contexts with ≥ 2 formulas",
             f"  formula R² of the chunk labels: {d['formula_r2']:.3f} (formulas shuffled within contexts: "
-            f"{d['shuffled_r2']:.3f})"]  # fmt: skip
+            f"{d['shuffled_r2']:.3f})",
+            f"  at τ = 0 only ({d['tau0']['samples']} samples, {d['tau0']['contexts']} contexts): "
+            f"{d['tau0']['formula_r2']:.3f} (shuffled: {d['tau0']['shuffled_r2']:.3f})",
+            f"  φ-contrast: {d['groups']} comparable groups, {d['formulas']} formulas, {d['combinations']} (group, φ) "
+            f"combinations; groups per formula median {d['groups_per_formula_median']:g}, "
+            f"max {d['groups_per_formula_max']}"]  # fmt: skip
