@@ -196,19 +196,21 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch; 9000 steps chosen on Seen (e6, reports/sweeps/base.md)
+    # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 2000 steps,
+    # chosen on Seen for stl_sft (NL task 70.0 % at 600 steps, 80.0 % at 2000; reports/sweeps/stl_sft.md)
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     smooth_1x:
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 600, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 2000, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 600, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 2000, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     logic_vla:
@@ -218,12 +220,12 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: random, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: random, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {}}
     prompt_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: text, spec_location: prefix,
-       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {}}
     prompt_logic_vla:
@@ -233,7 +235,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
-       encoder: pretrained, steps: 600, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     action_expert_logic_vla:
