@@ -12,6 +12,7 @@ from lvla.diagnose.supervision import (
     gap_table,
     pair_scale,
     quantiles,
+    reversed_fraction,
     shuffled_within_contexts,
     standardised_rms,
     supervision,
@@ -95,3 +96,9 @@ def test_formula_coverage_counts_groups_formulas_and_combinations():
     d_plus = [{"traj_id": t, "formula_id": f, "group_id": g} for t, f, g in rows]
     assert formula_coverage(d_plus) == {"groups": 2, "formulas": 2, "combinations": 3,
                                         "groups_per_formula_median": 1.5, "groups_per_formula_max": 2}  # fmt: skip
+
+
+def test_reversed_fraction_counts_pairs_whose_reverse_is_preferred_elsewhere():
+    # (1 ≻ 2) and (2 ≻ 1) reverse each other (under two formulas); (1 ≻ 3) has no reverse: 2 of 3.
+    assert reversed_fraction([(1, 2), (2, 1), (1, 3)]) == pytest.approx(2 / 3)
+    assert reversed_fraction([(1, 2)]) == 0.0 and reversed_fraction([]) == 0.0

@@ -154,6 +154,14 @@ def formula_coverage(d_plus: Sequence[Mapping]) -> dict[str, float]:
             "groups_per_formula_max": int(max(groups, default=0))}  # fmt: skip
 
 
+def reversed_fraction(pairs: Sequence[tuple[int, int]]) -> float:
+    """The fraction of pairs (a ≻ b) whose reverse (b ≻ a) is also in P, necessarily under another formula: the
+    preferences that only φ can decide. Each direction is scored in its own preferred rollout's context, so the two
+    contexts coincide only where the rollouts are still together (near τ = 0)."""
+    present = set(pairs)
+    return float(np.mean([(b, a) in present for a, b in pairs])) if pairs else 0.0
+
+
 def _information(samples: Sequence[Sample], seed: int) -> dict:
     r2, contexts = formula_r2(samples)
     shuffled, _ = formula_r2(shuffled_within_contexts(samples, seed))
@@ -173,6 +181,7 @@ def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], pos
     samples = d_plus_samples(d_plus, lambda t, s: chunk_at(t, s) - position_at(t, s))
     return {
         "pairs": len(pairs),
+        "reversed": reversed_fraction(pairs),
         "windows": len(scale["gap"]),
         **{k: quantiles(scale[k]) for k in ("rms_pos", "rms_neg", "gap")},
         "neg_beyond_5_sigma": float((scale["rms_neg"] > 5).mean()),
@@ -188,6 +197,7 @@ def supervision_lines(s: dict) -> list[str]:
     q = lambda d: f"median {d['q50']:.2f}, q90 {d['q90']:.2f}, q99 {d['q99']:.2f}, max {d['max']:.2f}"  # noqa: E731
     d = s["d_plus"]
     return [f"preference pairs P: {s['pairs']} pairs, {s['windows']} (pair, window) chunks",
+            f"  reversed under another formula (b ≻ a | φ' beside a ≻ b | φ): {100 * s['reversed']:.1f}% of pairs",
             f"  a⁺ rms (σ units, offset from p⁺_τ): {q(s['rms_pos'])}",
             f"  a⁻ rms (σ units, offset from p⁺_τ): {q(s['rms_neg'])}; beyond 5σ: {100 * s['neg_beyond_5_sigma']:.1f}%",
             f"  ‖p⁻_τ − p⁺_τ‖ (m): {q(s['gap'])}",
