@@ -191,11 +191,18 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder);
                              # optim: the method's own values for keys of train.common or of its objective's section (only its stage reruns)
-    base:
+    # The STL-blind base in two phases on the same demonstrations D (reports/sweeps/base.md): from scratch at a
+    # large step and batch, then a second cosine cycle at train.common's lr and batch, where the first has flattened
+    base_scratch:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 0.001, batch_size: 64}}   # from scratch: a larger step and batch; 9000 steps chosen on Seen (e6, reports/sweeps/base.md)
+       optim: {lr: 0.001, batch_size: 64}}   # 9000 steps chosen on Seen (e6)
+    base:
+      {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
+       encoder: pretrained, steps: 8000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
+       encoder_artifact: artifacts/crate/trajectories.parquet,
+       optim: {}}   # 8000 steps chosen on Seen (e7, reports/sweeps/base.md: Seen NL task 83.3 -> 90.0 %)
     # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 2000 steps,
     # chosen on Seen for stl_sft (NL task 70.0 % at 600 steps, 80.0 % at 2000; reports/sweeps/stl_sft.md)
     stl_sft:

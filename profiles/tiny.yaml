@@ -63,7 +63,8 @@ train:
       pairs_per_step: 2
       validation_pairs: 0.3
   methods:
-    base: {steps: 6, optim: {batch_size: 4}}   # the default profile's base batch is 64
+    base_scratch: {steps: 6, optim: {batch_size: 4}}   # the default profile's first-phase batch is 64
+    base: {steps: 4}
     stl_sft: {steps: 4}
     smooth_1x: {steps: 4}
     smooth_2x: {steps: 4}

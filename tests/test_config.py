@@ -83,6 +83,7 @@ def test_wrong_type_names_the_dotted_key(path):
         (("train", "methods", "base", "optim"), {"lr": -1.0}, "methods.base.optim.lr: Input should be greater than 0"),
         (("train", "methods", "base", "optim"), {"batch_size": "64"}, "optim.batch_size: Input should be a valid int"),
         (("train", "methods", "base", "optim"), {"beta": 5.0}, "or train.objectives.flow_matching"),
+        (("train", "methods", "stl_sft", "init"), None, "only the STL-blind base (data demonstrations"),
         (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim.beta: Input should be greater"),
         (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "optim.windows: Input should be a valid"),
     ],

@@ -351,7 +351,7 @@ class MethodParams(ParamsSection):
             raise ValueError("data: the ipo objective trains on pairs, and only it does")
         if self.objective == "smooth" and self.smooth_weight <= 0:
             raise ValueError("smooth_weight: the smooth objective needs a positive λ_ρ")
-        if (self.init is None) != (self.data == "demonstrations" and self.spec_input == "none"):
+        if self.init is None and not (self.data == "demonstrations" and self.spec_input == "none"):
             raise ValueError("init: only the STL-blind base (data demonstrations, spec_input none) starts from scratch")
         return self
 

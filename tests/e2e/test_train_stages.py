@@ -27,6 +27,8 @@ def test_every_method_trains_and_records_results_only(pipeline):
     state = repo.path / "artifacts/train_state"
     assert not state.exists() or not any(state.iterdir())  # finished runs leave no resumable state behind
     base = torch.load(models / "base.pt", weights_only=True)["weights"]
+    first = torch.load(models / "base_scratch.pt", weights_only=True)["weights"]
+    assert set(first) == set(base) and any(not torch.equal(first[k], base[k]) for k in base)  # a second phase
     sft = torch.load(models / "stl_sft.pt", weights_only=True)["weights"]
     assert set(base) < set(sft)  # the spec pathway was added, nothing of the base removed
 

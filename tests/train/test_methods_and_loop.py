@@ -39,6 +39,22 @@ def test_base_into_stl_sft_keeps_every_shared_weight_and_loads_the_encoder(tmp_p
         assert torch.equal(own[f"stl_encoder.{key}"], value)
 
 
+def test_the_base_second_phase_continues_its_first_with_its_normaliser(tmp_path):
+    second = method("base", steps=3)
+    assert second.init == "base_scratch"
+    cfg = method_policy_config(second, config(spec_input="none"))
+    first = Policy(cfg)
+    save_policy(tmp_path / "base_scratch.pt", first, NORM, extra={"method": {"name": "base_scratch"}})
+    policy, normalizer, reference = build_policy(second, cfg, tmp_path / "base_scratch.pt", None, seed=2)
+    assert normalizer == NORM and reference is None
+    assert all(torch.equal(policy.state_dict()[k], v) for k, v in first.state_dict().items())
+    lora = config(spec_input="none", lora_prefix_rank=4, lora_expert_rank=4)
+    for phase in (second, method("base_scratch")):  # both phases train every weight, as the paper's base
+        cfg = method_policy_config(phase, lora)
+        assert cfg.lora_prefix_rank == 0 == cfg.lora_expert_rank
+    assert method_policy_config(SFT, lora).lora_prefix_rank == 4
+
+
 def test_stage_two_starts_from_its_parent_with_a_frozen_copy(tmp_path):
     cfg = method_policy_config(LOGIC, config())
     parent = Policy(cfg)

@@ -23,7 +23,8 @@ METHOD_NAMES = {"base": "π0.5 (base)", "stl_sft": "STL-SFT", "smooth_1x": "Smoo
                 "logic_vla": "Logic-VLA", "sft_random_encoder": "STL-SFT, random encoder",
                 "prompt_sft": "STL-SFT, text prompt", "prompt_logic_vla": "Logic-VLA, text prompt",
                 "action_expert_sft": "STL-SFT, action expert",
-                "action_expert_logic_vla": "Logic-VLA, action expert"}  # fmt: skip
+                "action_expert_logic_vla": "Logic-VLA, action expert",
+                "base_scratch": "π0.5 (base), first phase"}  # fmt: skip
 MAIN_COLUMNS = ("stl_sat", "rho_mean", "rho_std", "rho_min", "nl_task")
 COLUMN_NAMES = {"stl_sat": "STL Sat (%)", "rho_mean": "ρ mean", "rho_std": "ρ std", "rho_min": "ρ_min",
                 "nl_task": "NL Task (%)", "collision": "Collision (%)", "safe": "Safe (%)"}  # fmt: skip

@@ -44,6 +44,11 @@ class MethodConfig:
     steps: int
     smooth_weight: float  # λ_ρ
 
+    @property
+    def stl_blind_base(self) -> bool:
+        """The base, in any of its phases: behaviour cloning of D without φ, every weight trained (no LoRA)."""
+        return self.data == "demonstrations" and self.spec_input == "none"
+
     @classmethod
     def from_params(cls, name: str, method: Any) -> MethodConfig:
         """From one ``train.methods`` entry (its ``*_artifact`` paths are the stage's wiring, not the method's)."""
@@ -53,7 +58,7 @@ class MethodConfig:
 def method_policy_config(spec: MethodConfig, policy: PolicyConfig) -> PolicyConfig:
     """The policy config of a method: the policy section with the method's variant switches."""
     cfg = replace(policy, spec_input=spec.spec_input, spec_location=spec.spec_location)
-    return replace(cfg, lora_prefix_rank=0, lora_expert_rank=0) if spec.init is None else cfg
+    return replace(cfg, lora_prefix_rank=0, lora_expert_rank=0) if spec.stl_blind_base else cfg
 
 
 def build_policy(
