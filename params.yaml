@@ -202,7 +202,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 8000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}   # 8000 steps chosen on Seen (e7, reports/sweeps/base.md: Seen NL task 83.3 -> 90.0 %)
+       optim: {}}   # 8000 steps chosen on Seen (e7, reports/sweeps/base.md: Seen NL task 81.7 % after its own first phase -> 90.0 %)
     # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 2000 steps,
     # chosen on Seen for stl_sft (NL task 70.0 % at 600 steps, 80.0 % at 2000; reports/sweeps/stl_sft.md)
     stl_sft:
