@@ -222,9 +222,10 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        optim: {}}
     logic_vla:
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
+       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md)
+       optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md;
+                                                # 1000 steps: the two-phase base's re-sweep)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: random, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
@@ -237,7 +238,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        optim: {}}
     prompt_logic_vla:
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
-       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
+       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
@@ -247,7 +248,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
        optim: {}}
     action_expert_logic_vla:
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
-       encoder: pretrained, steps: 300, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
+       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
 
