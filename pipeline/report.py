@@ -58,7 +58,8 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     written = [p for t in tables for p in write_table(t, io.tables)]
     cond = conditioning_frame(rollouts, swapped, summary_seed(params.seed), e.bootstrap_resamples, e.confidence)
     written += write_conditioning(cond, io.tables)
-    paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence)
+    paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence,
+                                params.report.selection_entries)  # fmt: skip
     write_json(paired, io.paired)
     scenes, texts = read_scenes(io.envs, io.tasks), dict(zip(bank.formula_id, bank.text, strict=True))
     examples = figures.rollout_examples(entries, rollouts, scenes, texts, params.report.example_methods,

@@ -6,7 +6,10 @@
 # (reports/sweeps/base.md). `make repro PROFILE=quick` on a fresh clone of this 2-core machine: 35 min 45 s
 # including the install, measured before the base had its 200-step second phase (and its extra evaluation).
 curate:
-  entries:
+  entries:                   # the default's first 12 / 20 / 12 entries (it has 24 / 40 / 24)
+    seen: 12
+    unseen_parameter: 20
+    unseen_structure: 12
     initial_states: 3
 eval:
   actions_per_query: 40

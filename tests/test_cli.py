@@ -19,6 +19,7 @@ def test_params_check_valid_and_overlay(capsys, monkeypatch):
     assert main(["params", "check", "profiles/tiny.yaml"]) == 0
     assert "params.yaml + profiles/tiny.yaml: valid" in capsys.readouterr().out
     assert main(["params", "check", "profiles/quick.yaml"]) == 0
+    assert main(["params", "check", "profiles/seeds.yaml"]) == 0
 
 
 def test_params_check_reports_bad_file(tmp_path, capsys):

@@ -218,6 +218,31 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _seeds(args: argparse.Namespace) -> int:
+    """Two methods and their training-seed replicas (profiles/seeds.yaml): rates per split, then the paired
+    difference of the second minus the first, seed by seed."""
+    import json
+
+    from lvla.artifacts import atomic_path
+    from lvla.report.seeds import paired_markdown, rates_markdown
+
+    folder = Path(args.metrics)
+    metrics = {f.stem: json.loads(f.read_text()) for f in sorted(folder.glob("*.json"))}
+    missing = [m for m in (args.first, args.second) if m not in metrics]
+    if missing:
+        raise LvlaError(f"seeds: no {', '.join(f'{folder}/{m}.json' for m in missing)}; run `dvc repro` first")
+    paired = json.loads(Path(args.paired).read_text())
+    text = "\n".join([f"**{args.first}**\n\n{rates_markdown(metrics, args.first)}",
+                      f"**{args.second}**\n\n{rates_markdown(metrics, args.second)}",
+                      f"**{args.second} − {args.first}, STL Sat (points)**\n\n"
+                      f"{paired_markdown(paired, args.second, args.first, list(metrics))}"])  # fmt: skip
+    print(text, end="")
+    if args.out:
+        with atomic_path(Path(args.out)) as tmp:
+            tmp.write_text(text)
+    return 0
+
+
 # `lvla diagnose`: the artifacts it reads besides ARTIFACT_DEFAULTS, where dvc.yaml's vars.art puts them
 # (tests/diagnose/test_cli.py checks them); a checkpoint is <models>/<method>.pt, snapshots <snapshots>/<method>/.
 DIAGNOSE_DEFAULTS = {"entries": "artifacts/curate/eval_entries.parquet", "bank": "artifacts/formulas/bank.parquet",
@@ -401,6 +426,14 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--json", help="saved output of `dvc exp show --json` (default: run it here)")
     sweep.add_argument("--out", help="also write the Markdown table to this file")
     sweep.set_defaults(func=_sweep)
+
+    seeds = sub.add_parser("seeds", help="two methods over their training-seed replicas (profiles/seeds.yaml)")
+    seeds.add_argument("first", help="e.g. stl_sft")
+    seeds.add_argument("second", help="e.g. logic_vla; the paired difference is second − first")
+    seeds.add_argument("--metrics", default="reports/metrics", help="the eval summaries <method>.json")
+    seeds.add_argument("--paired", default="reports/paired_comparisons.json")
+    seeds.add_argument("--out", help="also write the Markdown to this file")
+    seeds.set_defaults(func=_seeds)
 
     timings = sub.add_parser("timings", help="per-stage wall times of the latest MLflow runs (reports/timings.md)")
     timings.add_argument("--params", default="params.yaml")

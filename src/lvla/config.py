@@ -473,6 +473,8 @@ class ReportParams(ParamsSection):
     comparisons: tuple[tuple[str, str], ...]  # (a, b): paired differences a − b on the same rollouts
     example_methods: tuple[str, str]  # the two methods whose rollouts are drawn over the scene
     rollout_examples: int = Field(ge=1, le=12)  # entries drawn, those where the second gains most first
+    selection_entries: int = Field(ge=0)  # the first this many Seen entries chose every swept setting; the
+    # comparisons are also given on the Seen entries after them alone, which chose nothing
 
 
 class Params(ParamsSection):

@@ -97,3 +97,16 @@ def test_rules_that_remove_everything_say_which_param_to_relax(data):
         curate(*data, replace(SPEC, min_group_size=10_000), seed=1)
     with pytest.raises(CurateError, match="curate.entries.unseen_structure"):
         curate(*data, replace(SPEC, entries=EntryCounts(1, 1, 10_000, 2, 0.95)), seed=1)
+
+
+def test_raising_a_split_count_appends_entries_and_keeps_the_others(data):
+    a = curate(*data, SPEC, seed=1).entries
+    b = curate(*data, replace(SPEC, entries=EntryCounts(3, 2, 2, 3, 0.95)), seed=1).entries
+    for split in ("seen", "unseen_parameter", "unseen_structure"):
+        old, new = (e[e.split == split].reset_index(drop=True) for e in (a, b))
+        assert len(new) == len(old) + (split == "seen")
+        kept = new.iloc[: len(old)]
+        pd.testing.assert_frame_equal(kept[["env_id", "task_id", "formula_id", "seed"]],
+                                      old[["env_id", "task_id", "formula_id", "seed"]])  # fmt: skip
+        for x, y in zip(kept.initial_states, old.initial_states, strict=True):
+            np.testing.assert_array_equal(x, y)

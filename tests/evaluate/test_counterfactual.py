@@ -5,11 +5,17 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import torch
 
-from lvla.evaluate.counterfactual import swapped_count, swapped_entries
+from lvla.evaluate.counterfactual import reads_formula, swapped_count, swapped_entries
 from lvla.evaluate.rollout import Entry
+from lvla.models.policy import Policy
+from lvla.models.processor import Processor
+from lvla.sim.model import complete_mjcf
 from lvla.stl.robustness import robustness
-from tests.evaluate.test_rollout import _entry, _roll, setup  # noqa: F401  (the module's policy fixture)
+from tests.evaluate.test_rollout import NORM, _entry, _roll, setup  # noqa: F401  (the module's policy fixture)
+from tests.models.test_policy import SMALL
+from tests.sim.scenes import one_box
 
 BOX = np.zeros((1, 2, 3))
 
@@ -52,3 +58,16 @@ def test_rollouts_fly_the_given_formula_and_are_scored_on_their_own(setup):  # n
         assert not np.allclose(s["trajectory"], r["trajectory"], atol=1e-6)  # ... and it changes the flight
         rho = float(robustness([own.formula], np.asarray(s["trajectory"])[None], ("x", "y", "z"))[0, 0])
         assert s["rho"] == rho and s["stl_sat"] == (rho >= 0)  # scored on the entry's own φ
+
+
+def test_an_stl_blind_policy_flies_its_swapped_rollouts_bit_for_bit_as_its_own():
+    # Why eval@<method> does not fly them again for spec_input none (reads_formula).
+    torch.manual_seed(0)
+    cfg = replace(SMALL, spec_input="none")
+    blind = (Policy(cfg), Processor(cfg, NORM), complete_mjcf(one_box()))
+    own = _entry(1, 2, "always[0:20](z >= 0.5)")
+    swapped = _roll(blind, [replace(own, given_formula="eventually[0:10](x >= 1.2)")])
+    for s, r in zip(swapped, _roll(blind, [own]), strict=True):
+        np.testing.assert_array_equal(s["trajectory"], r["trajectory"])
+        assert s["rho"] == r["rho"]
+    assert not reads_formula("none") and reads_formula("graph") and reads_formula("text")

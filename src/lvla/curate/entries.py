@@ -9,7 +9,8 @@
 Every entry is feasible for its task (at least one demonstration of that environment and task
 satisfies the formula, ρ >= 0) and non-trivial (at most ``max_sat_fraction`` of them do; a formula
 every demonstration satisfies would be met by an STL-blind policy for free). Initial states are
-drawn uniformly from the environment's start region S with the entry's own seed.
+drawn uniformly from the environment's start region S with the entry's own seed. Entries are
+prefix-stable: raising a split's count appends entries to it and keeps the others.
 """
 
 from __future__ import annotations
@@ -102,10 +103,15 @@ def choose_entries(
 def initial_states(
     entries: pd.DataFrame, start_regions: dict[int, np.ndarray], n: int, seed: int
 ) -> tuple[list[np.ndarray], list[int]]:
-    """Per entry, ``n`` starts uniform in its environment's S (2, 3), and the seed they came from."""
+    """Per entry, ``n`` starts uniform in its environment's S (2, 3), and the seed they came from.
+
+    The seed is derived from the entry's split and its rank within the split, so raising one split's count
+    adds entries there and leaves every existing entry (of any split) with its starts and seed.
+    """
     states, seeds = [], []
+    rank = entries.groupby("split", sort=False).cumcount()
     for i, row in entries.iterrows():
-        entry_seed = derive_seed(seed, "curate", "initial_states", row["split"], i)
+        entry_seed = derive_seed(seed, "curate", "initial_states", row["split"], int(rank[i]))
         region = start_regions[int(row["env_id"])]
         states.append(np.random.default_rng(entry_seed).uniform(region[0], region[1], size=(n, 3)))
         seeds.append(entry_seed)

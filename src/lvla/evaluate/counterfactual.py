@@ -5,7 +5,8 @@ given the formula of another entry of the same split (drawn from the split's sor
 the entry: the same for every method, though adding entries to a split can change it), and the rollout is scored on
 the entry's *own* formula. A policy that conditions on φ satisfies its own formula more often when given it than
 when given another, so STL Sat(true φ) − STL Sat(swapped φ), paired on (entry, initial state), measures how much
-of its satisfaction comes from reading φ. An STL-blind policy flies identical rollouts both times: its gap is 0.
+of its satisfaction comes from reading φ. An STL-blind policy flies identical rollouts both times (same batch, same
+seeds, no input that differs), so its swapped rollouts are its own and need not be flown again: its gap is 0.
 """
 
 from __future__ import annotations
@@ -42,3 +43,9 @@ def swapped_count(entries: dict[int, list[Entry]]) -> dict[str, int]:
         for e in group:
             counts[e.split] = counts.get(e.split, 0) + int(e.given_formula not in (None, e.formula))
     return dict(sorted(counts.items()))
+
+
+def reads_formula(spec_input: str) -> bool:
+    """Whether a policy with this ``spec_input`` is given φ at all (``none``: STL-blind, its swapped rollouts are
+    bit for bit its own)."""
+    return spec_input != "none"

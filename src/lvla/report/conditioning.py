@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 from lvla.evaluate.metrics import conditioning
-from lvla.report.tables import METHOD_NAMES, SPLIT_NAMES, SPLITS, markdown, write_text
+from lvla.report.tables import SPLIT_NAMES, SPLITS, markdown, method_name, write_text
 
 TITLE = "Conditioning: STL Sat (%) given the entry's formula vs another formula of its split, scored on its own"
 COLUMNS = ("STL Sat, own φ", "STL Sat, swapped φ", "gap (points)", "CI low", "CI high", "McNemar p")
@@ -30,7 +30,7 @@ def conditioning_frame(own: Mapping[str, pd.DataFrame], swapped: Mapping[str, pd
                 continue
             g = c[split]["gap"]
             rows.append([c[split]["stl_sat"], c[split]["swapped_stl_sat"], g["difference"], *g["ci"], g["mcnemar_p"]])
-            index.append((SPLIT_NAMES[split], METHOD_NAMES.get(method, method)))
+            index.append((SPLIT_NAMES[split], method_name(method)))
     return pd.DataFrame(rows, pd.MultiIndex.from_tuples(index, names=["split", "method"]), list(COLUMNS))
 
 

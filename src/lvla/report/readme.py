@@ -10,7 +10,7 @@ import pandas as pd
 
 from lvla.artifacts import atomic_path
 from lvla.report.conditioning import TITLE as CONDITIONING
-from lvla.report.summary import verdict
+from lvla.report.summary import FRESH, verdict
 from lvla.report.tables import SPLIT_NAMES, Table, markdown
 
 DEFINITIONS = """\
@@ -31,7 +31,8 @@ def _paired_markdown(paired: Mapping) -> str:
              "|---|---|---|---|---|---|---|"]  # fmt: skip
     for name, per in paired.items():
         for split, d in per.items():
-            lines.append(f"| {name.replace('_', ' ')} | {SPLIT_NAMES.get(split, split)} | {d['difference']:+.1f} | "
+            where = "Seen, entries no sweep chose on" if split == FRESH else SPLIT_NAMES.get(split, split)
+            lines.append(f"| {name.replace('_', ' ')} | {where} | {d['difference']:+.1f} | "
                          f"[{d['ci'][0]:+.1f}, {d['ci'][1]:+.1f}] | {d['pairs']} | {d['a_only']} / {d['b_only']} | "
                          f"{d['mcnemar_p']:.3g} |")  # fmt: skip
     return "\n".join(lines) + "\n"
@@ -67,6 +68,9 @@ from the MLflow runs after `dvc repro`).
 {DEFINITIONS.format(level=100 * confidence)}
 
 ## Paired comparisons (same entries, same initial states, same seeds)
+
+Every swept setting was chosen on the Seen split's first entries (`report.selection_entries`); where the split
+has more, each comparison is also given on those after them alone, which chose nothing.
 
 {_paired_markdown(paired)}
 ## Does the policy read the formula?

@@ -78,9 +78,24 @@ def verdict(metrics: Mapping) -> str:
             + caveat)  # fmt: skip
 
 
+FRESH = "seen_fresh"  # the Seen entries after those that chose the swept settings
+
+
+def fresh_seen(rollouts: pd.DataFrame, selection_entries: int) -> pd.DataFrame:
+    """The Seen rollouts of every entry after the first ``selection_entries`` of the split (by entry id, the order
+    curate appends them in), i.e. of entries no sweep chose on."""
+    seen = rollouts[rollouts.split == "seen"]
+    ids = np.sort(seen.entry_id.unique())
+    return seen[seen.entry_id.isin(ids[selection_entries:])]
+
+
 def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequence[tuple[str, str]], seed: int,
-                       resamples: int, level: float) -> dict[str, dict]:  # fmt: skip
-    """``a − b`` in STL Sat (points) for each (a, b), overall and per split, on the same (entry, start) rollouts."""
+                       resamples: int, level: float, selection_entries: int) -> dict[str, dict]:  # fmt: skip
+    """``a − b`` in STL Sat (points) for each (a, b), overall and per split, on the same (entry, start) rollouts.
+
+    Where the Seen split has entries after its first ``selection_entries`` (those the sweeps chose on), the
+    comparison is also given on those alone (key :data:`FRESH`): a Seen estimate free of the selection's luck.
+    """
     out = {}
     for a_name, b_name in comparisons:
         a, b = rollouts[a_name], rollouts[b_name]
@@ -89,6 +104,9 @@ def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequen
         for split in SPLITS:
             per[split] = paired_difference(a[a.split == split], b[b.split == split], pair_seed, "stl_sat", resamples,
                                            level)  # fmt: skip
+        fresh_a, fresh_b = fresh_seen(a, selection_entries), fresh_seen(b, selection_entries)
+        if selection_entries > 0 and len(fresh_a):
+            per[FRESH] = paired_difference(fresh_a, fresh_b, pair_seed, "stl_sat", resamples, level)
         out[f"{a_name}_vs_{b_name}"] = per
     return out
 

@@ -7,6 +7,7 @@ as Markdown, LaTeX and CSV. Which method fills which row is fixed here, named as
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,18 @@ METHOD_NAMES = {"base": "π0.5 (base)", "stl_sft": "STL-SFT", "smooth_1x": "Smoo
                 "action_expert_sft": "STL-SFT, action expert",
                 "action_expert_logic_vla": "Logic-VLA, action expert",
                 "base_scratch": "π0.5 (base), first phase"}  # fmt: skip
+REPLICA = re.compile(r"^(?P<method>.+)_seed(?P<seed>[0-9]+)$")  # <method>_seed<k>: the method at training seed k
+
+
+def method_name(method: str) -> str:
+    """The paper's name of ``method``; a training replica ``<m>_seed<k>`` (the same settings under another key, so
+    another derived training seed; profiles/seeds.yaml) is named after ``<m>``."""
+    replica = REPLICA.match(method)
+    if replica and replica["method"] in METHOD_NAMES:
+        return f"{METHOD_NAMES[replica['method']]}, training seed {replica['seed']}"
+    return METHOD_NAMES.get(method, method)
+
+
 MAIN_COLUMNS = ("stl_sat", "rho_mean", "rho_std", "rho_min", "nl_task")
 COLUMN_NAMES = {"stl_sat": "STL Sat (%)", "rho_mean": "ρ mean", "rho_std": "ρ std", "rho_min": "ρ_min",
                 "nl_task": "NL Task (%)", "collision": "Collision (%)", "safe": "Safe (%)"}  # fmt: skip
