@@ -115,10 +115,10 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
     pairs: 20000             # S_pre, balanced satisfied / violated, training formulas only
     validation_fraction: 0.1
     unseen_parameter_pairs: 2000   # evaluation-only pairs on Unseen Parameter formulas
-  entries:
-    seen: 12
-    unseen_parameter: 20
-    unseen_structure: 12
+  entries:                   # 24 / 40 / 24 x 5 rollouts: paired 95 % half-widths about 6 points per split (issue 15);
+    seen: 24                 # a split's first entries do not change when its count is raised
+    unseen_parameter: 40
+    unseen_structure: 24
     initial_states: 5        # closed-loop rollouts per entry
     max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial
 
