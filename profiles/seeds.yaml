@@ -2,7 +2,7 @@
 # A replica <method>_seed<k> has its method's settings under another key, so its training seed (derived from the
 # key) differs and nothing else does; it is evaluated on the same entries, initial states and seeds, and the
 # report compares each Logic-VLA replica with the STL-SFT replica it starts from. `lvla seeds stl_sft logic_vla`
-# prints the replicas side by side (reports/sweeps/seeds.md). About 29 min per replica pair on 2 cores.
+# prints the replicas side by side (reports/sweeps/seeds.md). About 27 min per replica pair on 2 cores (measured).
 train:
   methods:
     stl_sft_seed2:
