@@ -221,17 +221,15 @@ def _sweep(args: argparse.Namespace) -> int:
 def _seeds(args: argparse.Namespace) -> int:
     """Two methods and their training-seed replicas (profiles/seeds.yaml): rates per split, then the paired
     difference of the second minus the first, seed by seed."""
-    import json
-
-    from lvla.artifacts import atomic_path
+    from lvla.artifacts import atomic_path, read_json
     from lvla.report.seeds import paired_markdown, rates_markdown
 
     folder = Path(args.metrics)
-    metrics = {f.stem: json.loads(f.read_text()) for f in sorted(folder.glob("*.json"))}
+    metrics = {f.stem: read_json(f, f"eval@{f.stem}") for f in sorted(folder.glob("*.json"))}
     missing = [m for m in (args.first, args.second) if m not in metrics]
     if missing:
         raise LvlaError(f"seeds: no {', '.join(f'{folder}/{m}.json' for m in missing)}; run `dvc repro` first")
-    paired = json.loads(Path(args.paired).read_text())
+    paired = read_json(Path(args.paired), "report")
     text = "\n".join([f"**{args.first}**\n\n{rates_markdown(metrics, args.first)}",
                       f"**{args.second}**\n\n{rates_markdown(metrics, args.second)}",
                       f"**{args.second} − {args.first}, STL Sat (points)**\n\n"

@@ -76,3 +76,5 @@ def test_the_cli_writes_both_tables(tmp_path, capsys):
     )
     assert main(["seeds", "stl_sft", "nothing", "--metrics", str(folder), "--paired", str(paired)]) == 2
     assert "no " in capsys.readouterr().err
+    assert main(["seeds", "stl_sft", "logic_vla", "--metrics", str(folder), "--paired", str(tmp_path / "x.json")]) == 2
+    assert "x.json" in capsys.readouterr().err  # a missing file is named, not a traceback
