@@ -396,6 +396,7 @@ stages:
       - src/lvla/evaluate/tables.py
       - src/lvla/report/conditioning.py
       - src/lvla/report/figures.py
+      - src/lvla/report/flight.py
       - src/lvla/report/plotting.py
       - src/lvla/report/readme.py
       - src/lvla/report/summary.py

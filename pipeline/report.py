@@ -15,6 +15,7 @@ from lvla.evaluate.metrics import summarize, summary_seed
 from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_path, swapped_path
 from lvla.report import figures
 from lvla.report.conditioning import conditioning_frame, write_conditioning
+from lvla.report.flight import flight_frame, write_flight
 from lvla.report.readme import report_readme
 from lvla.report.summary import dataset_counts, paired_comparisons
 from lvla.report.tables import (
@@ -58,6 +59,8 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     written = [p for t in tables for p in write_table(t, io.tables)]
     cond = conditioning_frame(rollouts, swapped, summary_seed(params.seed), e.bootstrap_resamples, e.confidence)
     written += write_conditioning(cond, io.tables)
+    flight = flight_frame(rollouts)
+    written += write_flight(flight, io.tables)
     paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence,
                                 params.report.selection_entries)  # fmt: skip
     write_json(paired, io.paired)
@@ -69,7 +72,7 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
                 figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
                 figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
                 figures.rollouts_figure(examples, io.figures / "rollouts.png")]  # fmt: skip
-    report_readme(io.readme, tables, io.tables, metrics, paired, cond, pictures, e.confidence)
+    report_readme(io.readme, tables, io.tables, metrics, paired, cond, flight, pictures, e.confidence)
     tracker.log_metrics({f"{k}/{s}": v["difference"] for k, per in paired.items() for s, v in per.items()})
     for path in [*written, *pictures, io.readme]:
         tracker.log_artifact(path)

@@ -10,6 +10,8 @@ import pandas as pd
 
 from lvla.artifacts import atomic_path
 from lvla.report.conditioning import TITLE as CONDITIONING
+from lvla.report.flight import TITLE as FLIGHT
+from lvla.report.flight import flight_markdown
 from lvla.report.summary import FRESH, verdict
 from lvla.report.tables import SPLIT_NAMES, Table, markdown
 
@@ -39,7 +41,8 @@ def _paired_markdown(paired: Mapping) -> str:
 
 
 def report_readme(path: Path, tables: Sequence[Table], tables_folder: Path, metrics: Mapping, paired: Mapping,
-                  conditioning: pd.DataFrame, pictures: Sequence[Path], confidence: float) -> Path:  # fmt: skip
+                  conditioning: pd.DataFrame, flight: pd.DataFrame, pictures: Sequence[Path],
+                  confidence: float) -> Path:  # fmt: skip
     """The README beside the tables and figures; links are relative to its own folder."""
     main = next(t for t in tables if t.name == "table1_main")
     here = Path(path).parent
@@ -81,6 +84,13 @@ once given another formula of its split; both are scored on its own formula. The
 STL-blind base is the control (0 by construction). Also in [`conditioning.md`]({folder}/conditioning.md).
 
 {markdown(conditioning)}
+## Does erratic flight buy satisfaction?
+
+{FLIGHT}. A policy that flies faster or over more ground reaches more regions by chance; if a method's
+step length matches the base's, its satisfaction is not bought that way, and the base (flown with the same
+disturbance σ_w) is already the matched-flight control. Also in [`flight.md`]({folder}/flight.md).
+
+{flight_markdown(flight)}
 ## Tables
 
 {links}
