@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-from lvla.bench.policy import bench_policy, report
+import numpy as np
+import torch
+
+from lvla.bench.policy import _batch, _cached_vision_rate, bench_policy, report
+from lvla.models.policy import Policy
 from tests.defaults import encoder_config, policy_config
 from tests.sim.scenes import one_box
 
@@ -12,6 +16,18 @@ def test_policy_bench_reports_every_number():
                         inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
     result = bench_policy(cfg, one_box(), batch_size=2, steps=1)
     assert result["parameters"] > 0 and result["train_samples_per_s_fp32"] > 0 < result["train_samples_per_s_bf16"]
+    assert result["train_samples_per_s_cached_vision"] > 0
     assert result["sample_latency_s_batch1"] > 0 and result["sample_latency_s_batch64"] > 0
     text = report(cfg, result)
-    assert "training fp32" in text and "training bf16 autocast" in text
+    assert "training fp32" in text and "training bf16 autocast" in text and "training, vision cached" in text
+
+
+def test_the_cached_vision_timing_leaves_the_stem_in_place():
+    cfg = policy_config(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
+                        inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
+    policy = Policy(cfg)
+    stem = policy.vision
+    before = [p.detach().clone() for p in stem.parameters()]
+    assert _cached_vision_rate(policy, _batch(cfg, one_box(), 2, np.random.default_rng(0)), steps=1) > 0
+    assert policy.vision is stem  # restored, and not trained: its tokens were fixed
+    assert all(torch.equal(a, b) for a, b in zip(before, stem.parameters(), strict=True))

@@ -1,4 +1,9 @@
-"""`lvla bench policy`: parameter count, training samples per second, sample_actions latency."""
+"""`lvla bench policy`: parameter count, training samples per second, sample_actions latency.
+
+Training is also timed with the vision stem's tokens computed once and held fixed: what every training stage
+would cost with a frozen, pre-trained stem whose features are cached next to the frames (issue 14's "cheaper
+samples" lever), so the speed-up is measured before anything is built on it.
+"""
 
 from __future__ import annotations
 
@@ -44,9 +49,32 @@ def _train_rate(policy: Policy, batch: dict, steps: int, precision: str) -> floa
     return steps * len(batch["actions"]) / (time.perf_counter() - start)
 
 
+class _CachedVision(torch.nn.Module):
+    """Stands in for a frozen vision stem: returns the tokens computed once per camera, with no gradient."""
+
+    def __init__(self, tokens: dict[int, torch.Tensor]) -> None:
+        super().__init__()
+        self.tokens = tokens
+
+    def forward(self, frames: torch.Tensor, camera: int) -> torch.Tensor:
+        return self.tokens[camera]
+
+
+def _cached_vision_rate(policy: Policy, batch: dict, steps: int) -> float:
+    """fp32 training samples per second with the stem's tokens of ``batch`` precomputed (the stem untouched)."""
+    with torch.no_grad():
+        tokens = {0: policy.vision(batch["ego"], 0), 1: policy.vision(batch["room"], 1)}
+    stem, policy.vision = policy.vision, _CachedVision(tokens)
+    try:
+        return _train_rate(policy, batch, steps, "fp32")
+    finally:
+        policy.vision = stem
+
+
 def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, steps: int = 10,
                  seed: int = 0) -> dict[str, float]:  # fmt: skip
-    """Training throughput in fp32 and with bf16 autocast, and sampling latency at batch 1 and 64."""
+    """Training throughput in fp32, with bf16 autocast and with the vision tokens cached, and sampling latency at
+    batch 1 and 64."""
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     policy = Policy(cfg)
@@ -54,6 +82,7 @@ def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, 
     out = {"parameters": float(parameter_count(policy))}
     for precision in ("fp32", "bf16"):
         out[f"train_samples_per_s_{precision}"] = _train_rate(policy, batch, steps, precision)
+    out["train_samples_per_s_cached_vision"] = _cached_vision_rate(policy, batch, steps)
     policy.eval()
     for size in (1, 64):
         obs = _batch(cfg, warehouse, size, rng)
@@ -75,6 +104,9 @@ def report(cfg: PolicyConfig, r: dict[str, float]) -> str:
             f"  training fp32           : {r['train_samples_per_s_fp32']:8.1f} samples/s",
             f"  training bf16 autocast  : {r['train_samples_per_s_bf16']:8.1f} samples/s "
             f"({r['train_samples_per_s_bf16'] / r['train_samples_per_s_fp32']:.2f}x)",
+            f"  training, vision cached : {r['train_samples_per_s_cached_vision']:8.1f} samples/s "
+            f"({r['train_samples_per_s_cached_vision'] / r['train_samples_per_s_fp32']:.2f}x, fp32; a frozen stem's "
+            "tokens stored beside the frames)",
             f"  sample_actions batch 1  : {r['sample_latency_s_batch1'] * 1e3:8.1f} ms",
             f"  sample_actions batch 64 : {r['sample_latency_s_batch64'] * 1e3:8.1f} ms",
         ]
