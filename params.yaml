@@ -214,12 +214,12 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 2000, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
-       optim: {}}
+       optim: {lr: 3.0e-5}}   # chosen on Seen among 3e-4 / 1e-4 / 3e-5 (reports/sweeps/smooth.md)
     smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 2000, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
-       optim: {}}
+       optim: {lr: 3.0e-5}}   # chosen on Seen, as smooth_1x's (reports/sweeps/smooth.md)
     logic_vla:
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
