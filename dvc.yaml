@@ -401,6 +401,7 @@ stages:
       - src/lvla/report/readme.py
       - src/lvla/report/summary.py
       - src/lvla/report/tables.py
+      - src/lvla/report/targets.py
       - src/lvla/report/tasks_figure.py
       - src/lvla/scenes/mjcf.py
       - src/lvla/scenes/model.py

@@ -71,6 +71,7 @@ def test_the_whole_chain_writes_every_table_and_figure(pipeline):
         assert -100.0 <= d["ci"][0] <= d["difference"] <= d["ci"][1] <= 100.0
         assert 0.0 < d["mcnemar_p"] <= 1.0 and d["a_only"] + d["b_only"] <= d["pairs"]
     assert "Does the policy read the formula?" in readme and (root / "reports/tables/conditioning.md").is_file()
+    assert "## Targets" in readme and "checks met." in readme
     assert "Does erratic flight buy satisfaction?" in readme and (root / "reports/tables/flight.md").is_file()
 
 

@@ -14,6 +14,7 @@ from lvla.report.flight import TITLE as FLIGHT
 from lvla.report.flight import flight_markdown
 from lvla.report.summary import FRESH, verdict
 from lvla.report.tables import SPLIT_NAMES, Table, markdown
+from lvla.report.targets import targets_markdown
 
 DEFINITIONS = """\
 * **STL Sat**: ρ^φ(s) ≥ 0 on the executed state trajectory s (the paper's convention: ρ = 0 counts as
@@ -63,6 +64,13 @@ from the MLflow runs after `dvc repro`).
 
 {verdict(metrics)}
 
+## Targets
+
+The bars this reproduction set for the base and for post-training (`lvla.report.targets`), each checked per
+split; a paired difference is Logic-VLA's STL Sat minus the other method's on the same rollouts, in points
+[{100 * confidence:.0f}% bootstrap interval].
+
+{targets_markdown(metrics, paired, conditioning)}
 ## Table I, ours beside the paper's
 
 {markdown(main.side_by_side)}
