@@ -25,7 +25,8 @@ TASK_TOLERANCE = 5.0  # points of NL task success that still count as "near base
 MEANINGFUL_TASK = 20.0  # below this base NL task success (%), task-success comparisons say little
 
 
-def _best(metrics: Mapping, split: str) -> str:
+def highest_stl_sat(metrics: Mapping, split: str) -> str:
+    """The main method with the highest STL Sat on ``split``."""
     return max(MAIN_METHODS, key=lambda m: metrics[m][split]["stl_sat"])
 
 
@@ -33,7 +34,7 @@ def finding_logic_vla(metrics: Mapping) -> tuple[bool, str]:
     parts, holds = [], True
     for split in SPLITS:
         lv, base = metrics["logic_vla"][split], metrics["base"][split]
-        best = _best(metrics, split)
+        best = highest_stl_sat(metrics, split)
         near = abs(lv["nl_task"] - base["nl_task"]) <= TASK_TOLERANCE
         holds &= best == "logic_vla" and near
         rank = (

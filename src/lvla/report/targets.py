@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import pandas as pd
 
 from lvla.report.conditioning import COLUMNS as GAP_COLUMNS
-from lvla.report.tables import MAIN_METHODS, SPLIT_NAMES, SPLITS, method_name
+from lvla.report.summary import highest_stl_sat
+from lvla.report.tables import SPLIT_NAMES, SPLITS, method_name
 
 BASE_TASK = 85.0  # %: NL task success the base must reach on every split
 BASE_COLLISIONS = 10.0  # %: collision rate it must stay under
@@ -86,7 +87,7 @@ def _highest(metrics: Mapping) -> Rule:
     def rule(split: str) -> Check:
         if split == "seen":
             return Check(None, "–")  # the target is on the Unseen splits only
-        best = max(MAIN_METHODS, key=lambda m: metrics[m][split]["stl_sat"])
+        best = highest_stl_sat(metrics, split)
         lv = metrics["logic_vla"][split]["stl_sat"]
         return Check(best == "logic_vla", f"{lv:.1f} vs {method_name(best)} {metrics[best][split]['stl_sat']:.1f}")
 
