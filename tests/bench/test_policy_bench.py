@@ -14,12 +14,14 @@ from tests.sim.scenes import one_box
 def test_policy_bench_reports_every_number():
     cfg = policy_config(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
                         inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
-    result = bench_policy(cfg, one_box(), batch_size=2, steps=1)
+    result = bench_policy(cfg, one_box(), batch_size=2, steps=1, compile_backend="eager")  # no C++ build in tests
     assert result["parameters"] > 0 and result["train_samples_per_s_fp32"] > 0 < result["train_samples_per_s_bf16"]
-    assert result["train_samples_per_s_cached_vision"] > 0
+    assert result["train_samples_per_s_cached_vision"] > 0 < result["train_samples_per_s_compiled"]
+    assert result["compile_s"] >= 0
     assert result["sample_latency_s_batch1"] > 0 and result["sample_latency_s_batch64"] > 0
     text = report(cfg, result)
     assert "training fp32" in text and "training bf16 autocast" in text and "training, vision cached" in text
+    assert "training, compiled" in text
 
 
 def test_the_cached_vision_timing_leaves_the_stem_in_place():

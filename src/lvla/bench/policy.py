@@ -2,12 +2,14 @@
 
 Training is also timed with the vision stem's tokens computed once and held fixed: what every training stage
 would cost with a frozen, pre-trained stem whose features are cached next to the frames (issue 14's "cheaper
-samples" lever), so the speed-up is measured before anything is built on it.
+samples" lever), and with the policy compiled by ``torch.compile`` (fused kernels for a model whose small
+matrices leave the eager interpreter's overhead large), so each speed-up is measured before anything is built on it.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -31,18 +33,22 @@ def _batch(cfg: PolicyConfig, warehouse: Warehouse, size: int, rng: np.random.Ge
     return batch
 
 
-def _train_rate(policy: Policy, batch: dict, steps: int, precision: str) -> float:
-    """Samples per second of forward (autocast at ``precision``) + backward + AdamW step."""
+def _train_rate(policy: Policy, batch: dict, steps: int, precision: str, forward: Callable | None = None,
+                warmup: int = 1) -> float:  # fmt: skip
+    """Samples per second of forward (autocast at ``precision``; ``forward``: the policy's, or a compiled one) +
+    backward + AdamW step, after ``warmup`` untimed steps."""
     optimizer = torch.optim.AdamW(policy.parameters(), lr=1e-4)
+    forward = policy if forward is None else forward
 
     def step() -> None:
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=precision == "bf16"):
-            loss, _ = policy(batch)
+            loss, _ = forward(batch)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
 
-    step()  # warm-up
+    for _ in range(warmup):
+        step()
     start = time.perf_counter()
     for _ in range(steps):
         step()
@@ -71,10 +77,20 @@ def _cached_vision_rate(policy: Policy, batch: dict, steps: int) -> float:
         policy.vision = stem
 
 
+def _compiled_rate(policy: Policy, batch: dict, steps: int, backend: str) -> tuple[float, float]:
+    """(fp32 training samples per second of ``torch.compile(policy, backend=backend)``, seconds its first two
+    steps took: the compilation every training stage would pay once)."""
+    compiled = torch.compile(policy, backend=backend)
+    start = time.perf_counter()
+    rate = _train_rate(policy, batch, steps, "fp32", forward=compiled, warmup=2)
+    total = time.perf_counter() - start
+    return rate, total - steps * len(batch["actions"]) / rate
+
+
 def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, steps: int = 10,
-                 seed: int = 0) -> dict[str, float]:  # fmt: skip
-    """Training throughput in fp32, with bf16 autocast and with the vision tokens cached, and sampling latency at
-    batch 1 and 64."""
+                 seed: int = 0, compile_backend: str = "inductor") -> dict[str, float]:  # fmt: skip
+    """Training throughput in fp32, with bf16 autocast, with the vision tokens cached and compiled by
+    ``compile_backend``, and sampling latency at batch 1 and 64."""
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     policy = Policy(cfg)
@@ -83,6 +99,7 @@ def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, 
     for precision in ("fp32", "bf16"):
         out[f"train_samples_per_s_{precision}"] = _train_rate(policy, batch, steps, precision)
     out["train_samples_per_s_cached_vision"] = _cached_vision_rate(policy, batch, steps)
+    out["train_samples_per_s_compiled"], out["compile_s"] = _compiled_rate(policy, batch, steps, compile_backend)
     policy.eval()
     for size in (1, 64):
         obs = _batch(cfg, warehouse, size, rng)
@@ -107,6 +124,9 @@ def report(cfg: PolicyConfig, r: dict[str, float]) -> str:
             f"  training, vision cached : {r['train_samples_per_s_cached_vision']:8.1f} samples/s "
             f"({r['train_samples_per_s_cached_vision'] / r['train_samples_per_s_fp32']:.2f}x, fp32; a frozen stem's "
             "tokens stored beside the frames)",
+            f"  training, compiled      : {r['train_samples_per_s_compiled']:8.1f} samples/s "
+            f"({r['train_samples_per_s_compiled'] / r['train_samples_per_s_fp32']:.2f}x, fp32 torch.compile; "
+            f"{r['compile_s']:.0f} s to compile)",
             f"  sample_actions batch 1  : {r['sample_latency_s_batch1'] * 1e3:8.1f} ms",
             f"  sample_actions batch 64 : {r['sample_latency_s_batch64'] * 1e3:8.1f} ms",
         ]
