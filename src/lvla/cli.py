@@ -339,6 +339,39 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
     }.items():
         data.add_argument(f"--{name}", default=default, help=f"(default: {default})")
     data.set_defaults(func=_supervision)
+    crate = what.add_parser("crate", help="how exactly CRATE's QPs were solved; how far two crate outputs lie apart")
+    crate.add_argument("--params", default="params.yaml")
+    crate.add_argument("--envs", default=ARTIFACT_DEFAULTS["envs"], help=f"(default: {ARTIFACT_DEFAULTS['envs']})")
+    crate.add_argument("--tasks", default=ARTIFACT_DEFAULTS["tasks"], help=f"(default: {ARTIFACT_DEFAULTS['tasks']})")
+    crate.add_argument("--instances", type=int, default=None, metavar="N", help="the first N (warehouse, task) "
+                       "instances (default: all, as the crate stage)")  # fmt: skip
+    crate.add_argument("--compare", nargs=2, metavar=("A", "B"), help="instead: compare two crate outputs "
+                       "(trajectories.parquet files of the same params, e.g. from two machines)")  # fmt: skip
+    crate.set_defaults(func=_diagnose_crate)
+
+
+def _diagnose_crate(args: argparse.Namespace) -> int:
+    """`lvla diagnose crate`: OSQP statuses of every solve, or two crate outputs compared."""
+    from lvla.artifacts import read_table
+    from lvla.crate.generate import instance_for
+    from lvla.crate.plan import CrateConfig
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+    from lvla.diagnose.crate import compare, compare_lines, solve_statuses, status_lines
+    from lvla.scenes.tables import read_scenes
+
+    if args.compare:
+        a, b = (read_table(Path(f), TRAJECTORIES_SCHEMA, "crate") for f in args.compare)
+        positions = [dict(zip(t.column("traj_id").to_pylist(), column_arrays(t, "position"), strict=True))
+                     for t in (a, b)]  # fmt: skip
+        print("\n".join(compare_lines(compare(*positions))))
+        return 0
+    params = config.load(args.params)
+    scenes = read_scenes(Path(args.envs), Path(args.tasks))
+    tasks = list(scenes.tasks.values())[: args.instances]
+    instances = [instance_for(scenes.warehouses[t.env_id], t) for t in tasks]
+    result = solve_statuses(instances, CrateConfig.from_params(params.crate, params.rate_hz), params.seed)
+    print("\n".join(status_lines(result)))
+    return 0
 
 
 def _supervision(args: argparse.Namespace) -> int:

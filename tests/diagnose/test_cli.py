@@ -198,3 +198,18 @@ def test_diagnose_refuses_unknown_methods_parts_and_missing_snapshots(tmp_path, 
     assert main(["diagnose", "curve", "base", "--snapshots", str(tmp_path), *params]) == 2
     err = capsys.readouterr().err
     assert "no method 'nosuch'" in err and "--parts: unknown ['nosuch']" in err and "no snapshots in" in err
+
+
+def test_diagnose_crate_counts_the_solves_and_compares_two_outputs(tmp_path, capsys):
+    art = _artifacts(tmp_path)
+    params = ["--params", str(ROOT / "params.yaml"), "--envs", str(art["envs"]), "--tasks", str(art["tasks"])]
+    assert main(["diagnose", "crate", *params, "--instances", "1"]) == 0
+    assert "axis solves over 1 instances" in capsys.readouterr().out
+    moved = straight((1.0, 4.0, 1.4), (2.4, 4.0, 1.25), 20)
+    moved[7, 1] += 0.01
+    other = tmp_path / "other.parquet"
+    demos = [moved, straight((1.0, 3.9, 1.4), (2.4, 3.9, 1.3), 25)]
+    write_parquet(trajectories_table([_trajectory(p) for p in demos]), other, TRAJECTORIES_SCHEMA)
+    assert main(["diagnose", "crate", "--compare", str(art["trajectories"]), str(other)]) == 0
+    out = capsys.readouterr().out
+    assert "2 trajectories; max |Δ position| 0.01 m" in out and "> 0.001 m: 1" in out
