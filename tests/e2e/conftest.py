@@ -48,7 +48,9 @@ class Repo:
         }
 
     def run(self, *cmd: str, check: bool = True) -> subprocess.CompletedProcess:
-        proc = subprocess.run(cmd, cwd=self.path, env=self.env, capture_output=True, text=True, timeout=900)
+        # A hang guard, not a speed check: on an AVX2-only 2-vCPU machine the tiny chain's `dvc repro` passed 900 s
+        # whenever other work ran beside the suite.
+        proc = subprocess.run(cmd, cwd=self.path, env=self.env, capture_output=True, text=True, timeout=2400)
         if check and proc.returncode != 0:
             raise AssertionError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
         return proc
