@@ -352,18 +352,13 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
 
 def _diagnose_crate(args: argparse.Namespace) -> int:
     """`lvla diagnose crate`: OSQP statuses of every solve, or two crate outputs compared."""
-    from lvla.artifacts import read_table
     from lvla.crate.generate import instance_for
     from lvla.crate.plan import CrateConfig
-    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
     from lvla.diagnose.crate import compare, compare_lines, solve_statuses, status_lines
     from lvla.scenes.tables import read_scenes
 
     if args.compare:
-        a, b = (read_table(Path(f), TRAJECTORIES_SCHEMA, "crate") for f in args.compare)
-        positions = [dict(zip(t.column("traj_id").to_pylist(), column_arrays(t, "position"), strict=True))
-                     for t in (a, b)]  # fmt: skip
-        print("\n".join(compare_lines(compare(*positions))))
+        print("\n".join(compare_lines(compare(*(_positions_by_id(Path(f)) for f in args.compare)))))
         return 0
     params = config.load(args.params)
     scenes = read_scenes(Path(args.envs), Path(args.tasks))
@@ -374,18 +369,25 @@ def _diagnose_crate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positions_by_id(path: Path) -> dict[int, np.ndarray]:
+    """{traj_id: (T, 3) positions} of a crate trajectories table."""
+    from lvla.artifacts import read_table
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
+
+    table = read_table(path, TRAJECTORIES_SCHEMA, "crate")
+    return dict(zip(table.column("traj_id").to_pylist(), column_arrays(table, "position"), strict=True))
+
+
 def _supervision(args: argparse.Namespace) -> int:
     """`lvla diagnose supervision`: pair scale and formula information in the curated data."""
     from lvla.artifacts import read_table, write_json
-    from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays
     from lvla.curate.tables import DEMOS_SCHEMA, PAIRS_SCHEMA
     from lvla.diagnose.supervision import supervision, supervision_lines
     from lvla.models.checkpoint import load_policy
 
     params = config.load(args.params)
     policy, normalizer, _ = load_policy(Path(args.checkpoint), "train@base")  # its normaliser: every method's
-    table = read_table(Path(args.trajectories), TRAJECTORIES_SCHEMA, "crate")
-    positions = dict(zip(table.column("traj_id").to_pylist(), column_arrays(table, "position"), strict=True))
+    positions = _positions_by_id(Path(args.trajectories))
     pairs = read_table(Path(args.pairs), PAIRS_SCHEMA, "curate").select(["pos_traj_id", "neg_traj_id"]).to_pylist()
     d_plus = read_table(Path(args.demos), DEMOS_SCHEMA, "curate").to_pylist()
     result = supervision([(r["pos_traj_id"], r["neg_traj_id"]) for r in pairs], d_plus, positions,
