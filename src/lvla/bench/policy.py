@@ -2,8 +2,8 @@
 
 Training is also timed with the vision stem's tokens computed once and held fixed: what every training stage
 would cost with a frozen, pre-trained stem whose features are cached next to the frames (issue 14's "cheaper
-samples" lever), and with the policy compiled by ``torch.compile`` (fused kernels for a model whose small
-matrices leave the eager interpreter's overhead large), so each speed-up is measured before anything is built on it.
+samples" lever), and with the policy compiled by ``torch.compile`` (fused element-wise kernels; the matrix products
+stay as they are), so each speed-up is measured before anything is built on it.
 """
 
 from __future__ import annotations
