@@ -9,6 +9,7 @@ hashes into its ``lvla.params_hash`` tag) are exactly its DVC ``params:``, read 
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 import time
@@ -19,9 +20,25 @@ from typing import Any
 
 import yaml
 
-from lvla import config
-from lvla.errors import LvlaError, ParamsError
-from lvla.tracking import Tracker, stage_tracker
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+
+def own_src_first(src: Path = SRC) -> None:
+    """Import ``lvla`` from this copy of the repository, in this process and in every worker it starts.
+
+    The venv's editable install names the checkout it was installed from; a queued experiment
+    (`dvc exp run --queue`) runs in a temporary copy whose stages would otherwise import the checkout's
+    code, not the code their DVC deps hash.
+    """
+    sys.path.insert(0, str(src))
+    os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, (str(src), os.environ.get("PYTHONPATH"))))
+
+
+own_src_first()
+
+from lvla import config  # noqa: E402  (after own_src_first, which chooses which lvla this is)
+from lvla.errors import LvlaError, ParamsError  # noqa: E402
+from lvla.tracking import Tracker, stage_tracker  # noqa: E402
 
 PARAMS_FILE = Path("params.yaml")
 DVC_FILE = Path("dvc.yaml")

@@ -37,14 +37,15 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     scenes = read_scenes(io.envs, io.tasks)
     entries = read_entries(io.entries, scenes, io.bank)
     swapped = swapped_entries(entries, params.seed)
-    groups = (entries, swapped) if reads_formula(policy.cfg.spec_input) else (entries,)
+    reads = reads_formula(policy.cfg.spec_input)  # an STL-blind policy's swapped rollouts are its own
+    groups = (entries, swapped) if reads else (entries,)
     # The checkpoint path is absolute: a Dask worker loads it from its own working directory.
     jobs = [WarehouseJob(str(io.checkpoint.resolve()), stage, read_mjcf(io.mjcf, env), scenes.warehouses[env],
                          tuple(group[env]), s, signals)
             for group in groups for env in sorted(group)]  # fmt: skip
     parts = fan_out(run_job, jobs, desc=f"eval@{io.key}", **fan_out_options(params))
     own = [r for part in parts[: len(entries)] for r in part]
-    other = [r for part in parts[len(entries) :] for r in part] if len(groups) == 2 else own
+    other = [r for part in parts[len(entries) :] for r in part] if reads else own
     table, other_table = rollouts_table(own), rollouts_table(other)
     write_parquet(table, io.rollouts, ROLLOUTS_SCHEMA)
     write_parquet(other_table, io.swapped, ROLLOUTS_SCHEMA)
@@ -64,7 +65,7 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     tracker.log_dict(summary, "eval_metrics.json")
     sat = ", ".join(f"{split} {m['stl_sat']:.1f}%" for split, m in summary.items())
     gap = ", ".join(f"{split} {m['conditioning_gap']['difference']:+.1f}" for split, m in summary.items())
-    twin = "and as many with swapped formulas" if len(groups) == 2 else "STL-blind: the swapped ones are the same"
+    twin = "and as many with swapped formulas" if reads else "STL-blind: the swapped ones are the same"
     return f"{len(own)} rollouts ({twin}) over {len(entries)} warehouses; STL sat {sat}; true − swapped φ {gap} points"
 
 

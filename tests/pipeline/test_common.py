@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import os
 import pkgutil
 import sys
 from pathlib import Path
@@ -110,3 +111,15 @@ def test_the_stage_records_exactly_its_dvc_params(stage_dir, capsys):
 
     _common.run_stage("probe", body, paths=("out",))
     assert seen == {"seed": EVERYTHING["seed"]} and "probe: done" in capsys.readouterr().out
+
+
+def test_own_src_first_names_this_copy_for_the_process_and_its_workers(monkeypatch, tmp_path):
+    monkeypatch.setattr(sys, "path", list(sys.path))
+    monkeypatch.setenv("PYTHONPATH", "/elsewhere")
+    _common.own_src_first(tmp_path)
+    assert sys.path[0] == str(tmp_path)
+    assert os.environ["PYTHONPATH"].split(os.pathsep) == [str(tmp_path), "/elsewhere"]
+    monkeypatch.delenv("PYTHONPATH")
+    _common.own_src_first(tmp_path)
+    assert os.environ["PYTHONPATH"] == str(tmp_path)
+    assert _common.SRC == ROOT / "src"
