@@ -93,7 +93,6 @@ stages:
       - src/lvla/crate/model.py
       - src/lvla/crate/plan.py
       - src/lvla/crate/qp.py
-      - src/lvla/crate/quiet.py
       - src/lvla/crate/roadmap.py
       - src/lvla/crate/tables.py
       - src/lvla/crate/timing.py

@@ -58,7 +58,7 @@ crate:                       # stage `crate`: CRATE certified demonstrations (pa
   route_penalty: 20.0        # β
   growth_step: 0.25          # corridor growth per face and round (m)
   max_box_extent: 4.0        # largest corridor box edge (m)
-  timings_per_route: 4       # distinct T per route: one OSQP factorization each
+  timings_per_route: 4       # distinct T per route: one QP factorization each
   draws_per_timing: 3        # attractor + start draws per timing
   sigma: 0.1                 # σ: attractor spread (box half-widths)
   attractor_weight: 8.0      # λ
@@ -70,9 +70,6 @@ crate:                       # stage `crate`: CRATE certified demonstrations (pa
   dirichlet_kappa: null      # κ for w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
   max_trajectories_per_task: 20
   solver:
-    eps: 0.003               # OSQP tolerance of the fast solve (polished)
-    eps_retry: 1.0e-05       # tolerance of the retry when the fast solve misses the margin
-    max_iter: 4000
     box_margin: 0.005        # m: boxes shrunk inside the solver so solutions meet the real bounds exactly
     limit_margin: 0.001      # v_max, a_max scaled by 1 - this inside the solver
 

@@ -68,7 +68,7 @@ def _scene_instances(params: config.Params) -> list:
 
 
 def _bench_crate(args: argparse.Namespace) -> int:
-    from lvla.bench.crate import TARGET_REUSE, TARGET_SCALE_S, bench_reuse, bench_scale, report_reuse, report_scale
+    from lvla.bench.crate import TARGET_SCALE_S, bench_reuse, bench_scale, report_reuse, report_scale
     from lvla.crate.plan import CrateConfig
 
     params = config.load(args.params, args.profile)
@@ -76,14 +76,13 @@ def _bench_crate(args: argparse.Namespace) -> int:
     instances = _scene_instances(params)
     reuse = bench_reuse(instances[: args.reuse_instances], spec, args.draws, params.seed)
     print(report_reuse(reuse, args.draws))
-    ok = reuse.ratio >= TARGET_REUSE
-    if not args.skip_scale:
-        o = params.orchestration
-        seconds, n_traj, totals = bench_scale(instances, spec, params.seed, runner=o.runner, workers=o.workers,
-                                              dask_address=o.dask_address)  # fmt: skip
-        print(report_scale(seconds, n_traj, len(instances), totals, o.workers))
-        ok = ok and seconds <= TARGET_SCALE_S
-    return 0 if ok else 1
+    if args.skip_scale:
+        return 0
+    o = params.orchestration
+    seconds, n_traj, totals = bench_scale(instances, spec, params.seed, runner=o.runner, workers=o.workers,
+                                          dask_address=o.dask_address)  # fmt: skip
+    print(report_scale(seconds, n_traj, len(instances), totals, o.workers))
+    return 0 if seconds <= TARGET_SCALE_S else 1
 
 
 def _bench_render(args: argparse.Namespace) -> int:
@@ -351,7 +350,7 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
 
 
 def _diagnose_crate(args: argparse.Namespace) -> int:
-    """`lvla diagnose crate`: OSQP statuses of every solve, or two crate outputs compared."""
+    """`lvla diagnose crate`: the outcome of every QP solve, or two crate outputs compared."""
     from lvla.crate.generate import instance_for
     from lvla.crate.plan import CrateConfig
     from lvla.diagnose.crate import compare, compare_lines, solve_statuses, status_lines

@@ -151,11 +151,8 @@ class ScenesParams(ParamsSection):
 
 
 class CrateSolverParams(ParamsSection):
-    """OSQP tolerances of the Bézier QPs (see lvla.crate.qp for why the margins make solutions exact)."""
+    """Margins of the Bézier QPs' solve (see lvla.crate.qp for why they keep rounding inside the bounds)."""
 
-    eps: float = Field(gt=0, lt=1)  # tolerance of the fast first solve
-    eps_retry: float = Field(gt=0, lt=1)  # tolerance of the retry when the fast solve misses the margin
-    max_iter: int = Field(ge=10)
     box_margin: float = Field(ge=0)  # m: boxes shrunk by this inside the solver
     limit_margin: float = Field(ge=0, lt=0.5)  # v_max and a_max scaled by 1 - this inside the solver
 

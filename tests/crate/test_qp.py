@@ -1,11 +1,12 @@
-"""The corridor QP: exact equalities, margins, factorization reuse."""
+"""The corridor QP: exact equalities, margins, the exact optimum by hand, factorization reuse."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from lvla.crate.plan import _attractors, _corridors, inner_box
-from lvla.crate.qp import CorridorQP, equality_matrix
+from lvla.crate.qp import DAQP_EQUALITY, DAQP_INEQUALITY, CorridorQP, constraint_senses, equality_matrix
 from lvla.crate.timing import allocate
 from tests.crate.instances import SMALL, two_walls
 from tests.defaults import qp_config
@@ -51,3 +52,51 @@ def test_attractors_pull_the_solution():
     a, _ = qp.solve(start, low)
     b, _ = qp.solve(start, high)
     assert (b[:, 2, 2] - a[:, 2, 2]).mean() > 0  # mid control points follow the attractors in z
+
+
+def _one_segment(reach_hi: float) -> CorridorQP:
+    """One 3 s segment in a 10 m box; its end point must reach [-5, reach_hi] on every axis."""
+    box = np.array([[[-5.0] * 3, [5.0] * 3]])
+    return CorridorQP(box, {0: np.array([[-5.0] * 3, [reach_hi] * 3])}, np.array([3.0]), qp_config())
+
+
+def test_one_segment_optimum_by_hand():
+    # Rest at both ends leaves c = (s, s, s, e, e, e): ∇⁴c = 3(s - e)(1, -1), so with D = 5!∇⁴ and Ḡ the
+    # degree-1 Bernstein Gram [[1/3, 1/6], [1/6, 1/3]] the snap cost is 120² · 9 (e - s)² / 3 · Δ⁻⁷ = k (e - s)²,
+    # k = 43200 / 3⁷, and the midpoint is (s + e) / 2. At s = 0, minimising k e² + λ (e/2 - α)² gives
+    # e = λα / (2k + λ/2) = 2.4 / (39.50617 + 4) = 0.0551646 on every axis.
+    k, lam, alpha = 43200 / 3**7, 8.0, 0.3
+    expected = lam * alpha / (2 * k + lam / 2)
+    ctrl, status = _one_segment(reach_hi=5.0).solve(np.zeros(3), np.full((1, 3), alpha))
+    assert status == "solved" and expected == pytest.approx(0.0551646, rel=1e-6)
+    np.testing.assert_allclose(ctrl[0, :3], 0.0, atol=1e-12)
+    np.testing.assert_allclose(ctrl[0, 3:], expected, rtol=1e-10)
+
+
+def test_an_active_bound_holds_the_optimum_at_the_tightened_bound():
+    # The reach box ends at 0.02 < 0.0552: a 1-D strictly convex optimum is the bound, shrunk by box_margin.
+    ctrl, status = _one_segment(reach_hi=0.02).solve(np.zeros(3), np.full((1, 3), 0.3))
+    assert status == "solved"
+    np.testing.assert_allclose(ctrl[0, 3:], 0.02 - qp_config().box_margin, rtol=1e-10)
+
+
+def test_rows_whose_bounds_meet_are_equalities():
+    senses = constraint_senses(np.array([0.0, 2.0, -1.0]), np.array([1.0, 2.0, -1.0]))
+    assert senses.tolist() == [DAQP_INEQUALITY, DAQP_EQUALITY, DAQP_EQUALITY] and senses.dtype == np.int32
+
+
+def test_every_solve_is_the_exact_optimum():
+    instance, corridor, qp = _qp()
+    rng = np.random.default_rng(1)
+    start, attractors = rng.uniform(instance.start[0], instance.start[1]), _attractors(corridor.boxes, 0.1, rng)
+    for axis in range(3):
+        for factorized in (True, False):
+            result = qp._solve_axis(start, attractors, axis, factorized)
+            assert result.status == "solved" and result.active >= 1 and result.stationarity < 1e-9
+
+
+def test_infeasible_draws_are_reported_not_raised():
+    # A 1 s segment cannot travel 4 m at rest on both ends within v_max 5 and a_max 10: the QP is infeasible.
+    box = np.array([[[-5.0] * 3, [5.0] * 3]])
+    far = CorridorQP(box, {0: np.array([[3.9] * 3, [4.1] * 3])}, np.array([1.0]), qp_config())
+    assert far.solve(np.zeros(3), np.full((1, 3), 2.0)) == (None, "infeasible")

@@ -1,32 +1,33 @@
-"""`lvla diagnose crate`: OSQP statuses of the stage's own solves, and two crate outputs compared by hand."""
+"""`lvla diagnose crate`: the outcomes of the stage's own solves, and two crate outputs compared by hand."""
 
 from __future__ import annotations
 
 import numpy as np
-import osqp
 import pytest
 
 from lvla.crate.plan import plan_instance
+from lvla.crate.qp import CorridorQP
 from lvla.diagnose.crate import _recorded_solves, compare, compare_lines, solve_statuses, status_lines
 from lvla.errors import ArtifactError
 from tests.crate.instances import SMALL, two_walls
 
 
 def test_every_solve_is_counted_and_the_trajectories_are_the_stages():
-    original = osqp.OSQP.solve
+    original = CorridorQP._solve_axis
     r = solve_statuses([two_walls()], SMALL, seed=3)
-    assert osqp.OSQP.solve is original  # the stage's solver is left as it was
+    assert CorridorQP._solve_axis is original  # the stage's solver is left as it was
     assert r["trajectories"] == len(plan_instance(two_walls(), SMALL, seed=3)[0]) == SMALL.max_trajectories
     assert r["solves"] == sum(r["by_status"].values()) >= 3 * r["trajectories"]  # three axes per kept draw at least
-    assert all(", " in key for key in r["by_status"]) and 0 <= r["at_max_iter"] <= r["solves"]
+    assert r["by_status"]["solved"] >= 3 * r["trajectories"] and r["median_active"] >= 1
+    assert r["max_stationarity"] < 1e-8  # every kept solve is the QP's optimum, to rounding
     assert status_lines(r)[0].startswith(f"crate QPs: {r['solves']} axis solves over 1 instances")
 
 
 def test_the_recorder_restores_the_solver_when_planning_fails():
-    original, log = osqp.OSQP.solve, []
+    original, log = CorridorQP._solve_axis, []
     with pytest.raises(RuntimeError), _recorded_solves(log):
         raise RuntimeError("planning failed")
-    assert osqp.OSQP.solve is original and log == []
+    assert CorridorQP._solve_axis is original and log == []
 
 
 def test_compare_gives_the_largest_difference_per_trajectory():

@@ -10,7 +10,6 @@ import numpy as np
 from lvla.crate.admissible import check
 from lvla.crate.model import Instance, Trajectory
 from lvla.crate.plan import CrateConfig, plan_instance
-from lvla.crate.quiet import native_stdout_silenced
 from lvla.parallel import fan_out
 
 COUNT_KEYS = ("routes_found", "corridors_discarded", "qp_draws", "qp_infeasible", "qp_inaccurate", "trajectories_kept")
@@ -28,8 +27,7 @@ def instance_for(warehouse: Any, task: Any) -> Instance:
 def plan_and_check(item: tuple[Instance, CrateConfig, int]) -> tuple[list[Trajectory], dict[str, int]]:
     """One fan-out task: plan an instance and certify every trajectory (raises AdmissibilityError)."""
     instance, spec, seed = item
-    with native_stdout_silenced():
-        trajectories, counts = plan_instance(instance, spec, seed)
+    trajectories, counts = plan_instance(instance, spec, seed)
     for trajectory in trajectories:
         check(trajectory, instance, spec)
     return trajectories, counts

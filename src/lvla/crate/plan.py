@@ -2,7 +2,7 @@
 
 Randomization touches only the objective (attractors α_q = clip_{B_q}(b_q + σ h_q ⊙ η)), the start
 s_0 ~ U(S) and the time allocation (T ~ U[T_lo, T_hi], optional Dirichlet weights). Draws are
-grouped by (timing, route): every draw of a group reuses the group's OSQP factorization. Groups
+grouped by (timing, route): every draw of a group reuses the group's QP factorization. Groups
 run timing-major (all routes at the first timing, then the next timing, ...), and planning stops
 once ``max_trajectories`` trajectories are kept, so the kept set spreads over every route.
 """

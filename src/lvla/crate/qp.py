@@ -1,7 +1,7 @@
-"""The per-axis Bézier QP of one corridor at one timing, solved with OSQP.
+"""The per-axis Bézier QP of one corridor at one timing, solved to its exact optimum.
 
-Variables: the control points of one axis, x[q*(d+1) + i] = c_{q,i}. Objective (OSQP's
-½xᵀPx + qᵀx, doubled): Σ_q Δ_q^{-7} x_qᵀ DᵀḠD x_q + λ Σ_q (β_{1/2}ᵀ x_q - α_q)². Constraints:
+Variables: the control points of one axis, x[q*(d+1) + i] = c_{q,i}. Objective (½xᵀPx + qᵀx,
+doubled): Σ_q Δ_q^{-7} x_qᵀ DᵀḠD x_q + λ Σ_q (β_{1/2}ᵀ x_q - α_q)². Constraints:
 
 * equalities: c_{1,0} = s_0; rest at both ends (the first two derivative control points at t = 0
   and t = T are zero); continuity of derivatives 0..3 at every knot,
@@ -13,13 +13,21 @@ Variables: the control points of one axis, x[q*(d+1) + i] = c_{q,i}. Objective (
 
 Exact feasibility, not "nearly": the equalities are eliminated, x = s_0·1 + N z with N an
 orthonormal basis of their null space (a constant trajectory at s_0 satisfies them all), so they
-hold to rounding error whatever OSQP returns. The inequalities are solved tightened by a margin
-(boxes shrunk by ``box_margin``, limits scaled by 1 - ``limit_margin``) and a solution is accepted
-only if it satisfies the original inequalities; ADMM's residual is absorbed by the margin.
+hold to rounding error. The inequalities are solved tightened by a margin (boxes shrunk by
+``box_margin``, limits scaled by 1 - ``limit_margin``) and a solution is accepted only if it
+satisfies the original inequalities, so rounding can never leave a certified trajectory outside.
 
-P and A depend on the timing only; the attractors α (linear term), s_0 and the per-axis boxes
-(bounds) change per draw and axis. So one OSQP set-up (one KKT factorization) serves all three
-axes of every draw that shares the timing: :meth:`CorridorQP.solve` only calls ``update``.
+Exact optimality, not an iterate: the reduced problem is small and dense (tens of variables) and
+strictly convex (the attractor term makes G = NᵀPN positive definite), so it is solved with a dual
+active-set method (DAQP, MIT-licensed), which ends at the optimum with its active set.
+The paper names OSQP. On these QPs G's condition number reaches 3e10 (the snap weight grows as Δ⁻⁷
+on short segments), and at the tolerances that keep CRATE fast OSQP returned ADMM iterates up to
+0.7 m from the optimum, which moved with the last bits of the BLAS kernel (README, "Another CPU").
+
+G depends on the timing only; the attractors α (linear term), s_0 and the per-axis boxes (bounds)
+change per draw and axis. So one DAQP workspace (G's Cholesky factor and the constraints transformed by
+it) is set up per timing and serves all three axes of every draw that shares it: :meth:`CorridorQP.solve`
+only updates the linear term and the bounds.
 """
 
 from __future__ import annotations
@@ -28,8 +36,8 @@ from dataclasses import dataclass
 from math import comb
 from typing import Any
 
+import daqp
 import numpy as np
-import osqp
 import scipy.sparse as sp
 from scipy.linalg import null_space
 
@@ -38,24 +46,30 @@ from lvla.crate.bezier import midpoint_weights, snap_matrix
 
 @dataclass(frozen=True)
 class QPConfig:
-    """Dynamics limits, objective weight and solver tolerances."""
+    """Dynamics limits, objective weight and the margins of the solve."""
 
     degree: int
     attractor_weight: float  # λ
     v_max: float  # m/s, per axis
     a_max: float  # m/s², per axis
-    eps: float  # OSQP eps_abs = eps_rel of the first, fast attempt (polishing makes it exact)
-    eps_retry: float  # a draw whose fast solution misses the margin is solved again this tightly
-    max_iter: int
     box_margin: float  # m: boxes are shrunk by this for the solve
     limit_margin: float  # relative: v_max and a_max are scaled by 1 - this for the solve
 
     @classmethod
     def from_params(cls, crate: Any) -> QPConfig:
-        """From the ``crate`` params section: its limits and weight, and the tolerances of ``crate.solver``."""
+        """From the ``crate`` params section: its limits and weight, and the margins of ``crate.solver``."""
         s = crate.solver
-        return cls(crate.degree, crate.attractor_weight, crate.v_max, crate.a_max, s.eps, s.eps_retry, s.max_iter,
-                   s.box_margin, s.limit_margin)  # fmt: skip
+        return cls(crate.degree, crate.attractor_weight, crate.v_max, crate.a_max, s.box_margin, s.limit_margin)
+
+
+@dataclass(frozen=True)
+class AxisResult:
+    """One axis's solve: the control points (or None) and how the optimum was certified."""
+
+    x: np.ndarray | None  # (M*(d+1),) control points of this axis; None unless status is "solved"
+    status: str  # "solved" | "infeasible" | "inaccurate" (the optimum misses an original bound)
+    active: int  # constraints active at the optimum
+    stationarity: float  # ‖Gz + g + A_zᵀλ‖∞ over the largest of 1, ‖Gz‖∞, ‖g‖∞, ‖A_zᵀλ‖∞: 0 at the optimum
 
 
 def _diff_row(d: int, order: int, at_end: bool) -> np.ndarray:
@@ -95,8 +109,20 @@ def inequality_matrix(n_seg: int, d: int) -> np.ndarray:
     return np.vstack([np.eye(n_seg * (d + 1)), *diffs])
 
 
+DAQP_SOLVED, DAQP_INFEASIBLE = 1, -1  # DAQP exit flags; any other flag is a failed solve of the draw
+DAQP_INEQUALITY, DAQP_EQUALITY = 0, 5  # DAQP constraint senses
+DAQP_FREE = 1e30  # DAQP reads a bound this large as none
+# No proximal regularisation: G is positive definite, and the optimum must be the QP's own.
+DAQP_SETTINGS = {"eps_prox": 0.0}
+
+
+def constraint_senses(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """DAQP's sense of each row of lo <= A z <= hi: an equality where the two bounds meet."""
+    return np.where(lo == hi, DAQP_EQUALITY, DAQP_INEQUALITY).astype(np.int32)
+
+
 class CorridorQP:
-    """One OSQP problem for a corridor and a timing, reused for every axis and draw."""
+    """One QP for a corridor and a timing, factorized once and reused for every axis and draw."""
 
     def __init__(
         self, boxes: np.ndarray, reach: dict[int, np.ndarray], durations: np.ndarray, settings: QPConfig
@@ -117,22 +143,21 @@ class CorridorQP:
         self.limits = np.concatenate([np.repeat(vel, d), np.repeat(acc, d - 1)])
         reduced = self.A_in @ self.N
         self.rows = np.flatnonzero(np.abs(reduced).max(axis=1) > 1e-12)  # rows on free quantities only
-        self.Pz = sp.csc_matrix(np.triu(self.N.T @ self.P @ self.N))
-        self.Az = sp.csc_matrix(reduced[self.rows])
+        self.Az = reduced[self.rows]
+        self.G = self.N.T @ self.P @ self.N
+        self.G = 0.5 * (self.G + self.G.T)  # symmetric to the last bit, as the factorization assumes
         self.n = n
-        self.solver = self._new_solver()
-        self._warm: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # axis -> last (x, y): the next draw starts there
+        self.model = self._workspace()
 
-    def _osqp_settings(self) -> dict:
-        s = self.s
-        return {"verbose": False, "eps_abs": s.eps, "eps_rel": s.eps, "max_iter": s.max_iter, "polish": True}
-
-    def _new_solver(self) -> osqp.OSQP:
-        """Set up OSQP (scaling and the KKT factorization) for this corridor and timing."""
-        solver = osqp.OSQP()
-        lo, hi = self._reduced_bounds(0, np.zeros(3))
-        solver.setup(self.Pz, np.zeros(self.N.shape[1]), self.Az, lo, hi, **self._osqp_settings())
-        return solver
+    def _workspace(self) -> daqp.Model:
+        """The one DAQP set-up (G's factorization) of this corridor and timing."""
+        free = np.full(len(self.Az), DAQP_FREE)  # the bounds come with each solve; set-up factorizes only
+        model = daqp.Model()
+        model.settings = DAQP_SETTINGS
+        flag, _ = model.setup(self.G, np.zeros(len(self.G)), self.Az, free, -free, constraint_senses(-free, free))
+        if flag < 0:  # G is positive definite by construction: a failure here is a bug, not a bad draw
+            raise ValueError(f"DAQP could not set up the reduced QP (exit flag {flag})")
+        return model
 
     def _bounds(self, boxes: np.ndarray, reach: dict[int, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """Per-variable box bounds, shape (M*(d+1), 3); reach points intersected with their target."""
@@ -150,69 +175,64 @@ class CorridorQP:
         return (np.concatenate([self.lo[:, axis], -self.limits]), np.concatenate([self.hi[:, axis], self.limits]))
 
     def _reduced_bounds(self, axis: int, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Tightened bounds on A_in N z: the box rows shift by s0 (A_in 1 is 1 there, 0 on differences)."""
+        """Tightened bounds on A_in N z: the box rows shift by s0 (A_in 1 is 1 there, 0 on differences).
+
+        Where a bound is thinner than twice the margin, the tightened pair collapses to its upper end (an
+        equality), which still lies inside the original bound while it is at least one margin wide.
+        """
         lo, hi = self._original_bounds(axis)
         n, margin = self.n, self.s.box_margin
         shift = np.concatenate([np.full(n, start[axis]), np.zeros(len(self.limits))])
         lo = np.concatenate([lo[:n] + margin, lo[n:] * (1 - self.s.limit_margin)]) - shift
         hi = np.concatenate([hi[:n] - margin, hi[n:] * (1 - self.s.limit_margin)]) - shift
         lo, hi = lo[self.rows], hi[self.rows]
-        return np.ascontiguousarray(np.minimum(lo, hi)), np.ascontiguousarray(hi)
+        return np.minimum(lo, hi), hi
 
     def linear_term(self, start: np.ndarray, attractors: np.ndarray, axis: int) -> np.ndarray:
-        """Nᵀ(P 1 s0 + q) with q = -2λ Σ_q α_q β_{1/2}: the reduced linear term for one axis."""
+        """g = Nᵀ(P 1 s0 + q) with q = -2λ Σ_q α_q β_{1/2}: the reduced linear term for one axis."""
         q = -2.0 * self.s.attractor_weight * np.kron(attractors[:, axis], self.mid)
-        return np.ascontiguousarray(self.N.T @ (self.P @ np.full(self.n, start[axis]) + q))
+        return self.N.T @ (self.P @ np.full(self.n, start[axis]) + q)
 
     def solve(self, start: np.ndarray, attractors: np.ndarray) -> tuple[np.ndarray | None, str]:
         """Control points (M, d+1, 3) for one draw, or None and why ("infeasible" | "inaccurate").
 
-        Reuses the factorization, and starts each axis from the previous draw's solution of that axis
-        (draws of one timing differ only in α and s_0, so their solutions are close).
+        Every axis reuses this timing's workspace.
         """
-        return self._solve_with(self.solver, start, attractors, self._warm)
+        return self._solve_draw(start, attractors, factorized=True)
 
     def solve_fresh(self, start: np.ndarray, attractors: np.ndarray) -> tuple[np.ndarray | None, str]:
-        """The same draw after a new OSQP set-up, cold: the benchmark's no-reuse baseline."""
-        return self._solve_with(self._new_solver(), start, attractors, None)
+        """The same draw with a new DAQP set-up for every axis: the benchmark's no-reuse baseline."""
+        return self._solve_draw(start, attractors, factorized=False)
 
-    def _solve_with(
-        self, solver: osqp.OSQP, start: np.ndarray, attractors: np.ndarray, warm: dict | None
-    ) -> tuple[np.ndarray | None, str]:
+    def _solve_draw(self, start: np.ndarray, attractors: np.ndarray, factorized: bool) -> tuple[np.ndarray | None, str]:
         out = np.empty((self.n, 3))
         for axis in range(3):
-            lo, hi = self._reduced_bounds(axis, start)
-            if (lo > hi).any():  # a box thinner than twice the margin on this axis
-                return None, "infeasible"
-            # OSQP reads the raw buffers: non-contiguous arrays give silently wrong answers.
-            solver.update(q=self.linear_term(start, attractors, axis), l=lo, u=hi)
-            x, status = self._attempt(solver, start, axis, warm, self.s.eps)
-            if status == "inaccurate":  # the fast solve missed the margin: once more, tightly
-                x, status = self._attempt(solver, start, axis, warm, self.s.eps_retry)
-                solver.update_settings(eps_abs=self.s.eps, eps_rel=self.s.eps)
-            if x is None:
-                return None, status
-            out[:, axis] = x
+            result = self._solve_axis(start, attractors, axis, factorized)
+            if result.x is None:
+                return None, result.status
+            out[:, axis] = result.x
         return out.reshape(self.m, self.d + 1, 3), "solved"
 
-    def _attempt(
-        self, solver: osqp.OSQP, start: np.ndarray, axis: int, warm: dict | None, eps: float
-    ) -> tuple[np.ndarray | None, str]:
-        """One OSQP solve of one axis at tolerance ``eps``; the control points if they meet the original bounds."""
-        if eps != self.s.eps:
-            solver.update_settings(eps_abs=eps, eps_rel=eps)
-        if warm is not None and axis in warm:
-            solver.warm_start(x=warm[axis][0], y=warm[axis][1])
-        result = solver.solve(raise_error=False)  # a failed solve is a status to count, not an exception
-        if "infeasible" in result.info.status:
-            return None, "infeasible"
-        if result.x is None or not np.isfinite(result.x).all():
-            return None, "inaccurate"
-        if warm is not None:
-            warm[axis] = (result.x.copy(), result.y.copy())
-        x = start[axis] + self.N @ result.x
+    def _solve_axis(self, start: np.ndarray, attractors: np.ndarray, axis: int, factorized: bool) -> AxisResult:
+        """min ½zᵀGz + gᵀz on the tightened bounds; the control points if they meet the original ones."""
+        lo, hi = self._reduced_bounds(axis, start)
+        g = self.linear_term(start, attractors, axis)
+        sense = constraint_senses(lo, hi)
+        if factorized:
+            self.model.update(f=g, bupper=hi, blower=lo, sense=sense)
+            z, _, flag, info = self.model.solve()
+        else:
+            z, _, flag, info = daqp.solve(self.G, g, self.Az, hi, lo, sense, **DAQP_SETTINGS)
+        if flag != DAQP_SOLVED:
+            return AxisResult(None, "infeasible" if flag == DAQP_INFEASIBLE else "inaccurate", 0, float("nan"))
+        lam = info["lam"]
+        gz, a_lam = self.G @ z, self.Az.T @ lam
+        scale = max(1.0, np.abs(gz).max(), np.abs(g).max(), np.abs(a_lam).max())  # the relative dual residual
+        stationarity = float(np.abs(gz + g + a_lam).max() / scale)
+        active = int(np.count_nonzero(lam))
+        x = start[axis] + self.N @ z
         l_orig, u_orig = self._original_bounds(axis)
         ax = self.A_in @ x
         if (ax < l_orig - 1e-9).any() or (ax > u_orig + 1e-9).any():
-            return None, "inaccurate"  # ADMM's residual exceeded the margin
-        return x, "solved"
+            return AxisResult(None, "inaccurate", active, stationarity)
+        return AxisResult(x, "solved", active, stationarity)

@@ -11,6 +11,6 @@
 * :mod:`.curve`: the closed-loop metrics of every training snapshot, logged at their steps;
 * :mod:`.run`, :mod:`.printout`: the two commands' orchestration and what they print.
 
-:mod:`.crate` (``lvla diagnose crate``) measures the data instead: OSQP's status of every CRATE solve, and how far
-two crate outputs lie apart.
+:mod:`.crate` (``lvla diagnose crate``) measures the data instead: the outcome and KKT residual of every CRATE
+solve, and how far two crate outputs lie apart.
 """

@@ -1,11 +1,10 @@
 """`lvla diagnose crate`: how exactly CRATE's QPs were solved, and how far two crate outputs lie apart.
 
-A demonstration is an OSQP solution that meets the corridor's original bounds (:mod:`lvla.crate.qp`). Only a
-polished solution is the QP's optimum to rounding; an unpolished one is the ADMM iterate at
-``crate.solver.eps``, which anything that changes the last bits of the inputs moves (another BLAS kernel on
-another CPU, for instance). :func:`solve_statuses` plans the instances again in this process with every
-``OSQP.solve`` recorded, and :func:`compare` gives, trajectory by trajectory, the largest position difference
-of two crate outputs (e.g. the same stage run on two machines, or under two ``OPENBLAS_CORETYPE`` values).
+A demonstration is the optimum of its corridor's QP that meets the original bounds (:mod:`lvla.crate.qp`).
+:func:`solve_statuses` plans the instances again in this process with every axis solve recorded: its outcome,
+its active constraints and its KKT stationarity residual (0 at the exact optimum, rounding otherwise).
+:func:`compare` gives, trajectory by trajectory, the largest position difference of two crate outputs (e.g. the
+same stage run on two machines, or under two ``OPENBLAS_CORETYPE`` values).
 """
 
 from __future__ import annotations
@@ -15,52 +14,49 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 
 import numpy as np
-import osqp
 
 from lvla.crate.generate import plan_and_check
 from lvla.crate.model import Instance
 from lvla.crate.plan import CrateConfig
+from lvla.crate.qp import AxisResult, CorridorQP
 from lvla.errors import ArtifactError
 
-# OSQP's osqp_polish_status_type
-POLISH = {1: "polished", 2: "no active constraint (not polished)", 0: "not polished", -1: "polish failed",
-          -2: "polish failed (linear system)"}  # fmt: skip
 THRESHOLDS_M = (1e-9, 1e-6, 1e-3)
 
 
 @contextmanager
-def _recorded_solves(log: list[tuple[str, int, int]]) -> Iterator[None]:
-    """Every ``OSQP.solve`` in this process appends (status, polish status, iterations) to ``log``.
+def _recorded_solves(log: list[AxisResult]) -> Iterator[None]:
+    """Every axis solve of a :class:`CorridorQP` in this process appends its :class:`AxisResult` to ``log``.
 
-    Wraps the solver class from outside, so that the diagnosis runs the stage's own code unchanged."""
-    original = osqp.OSQP.solve
+    Wraps the method from outside, so that the diagnosis runs the stage's own code unchanged."""
+    original = CorridorQP._solve_axis
 
-    def solve(self, *args, **kwargs):
+    def solve_axis(self, *args, **kwargs):
         result = original(self, *args, **kwargs)
-        log.append((str(result.info.status), int(result.info.status_polish), int(result.info.iter)))
+        log.append(result)
         return result
 
-    osqp.OSQP.solve = solve
+    CorridorQP._solve_axis = solve_axis
     try:
         yield
     finally:
-        osqp.OSQP.solve = original
+        CorridorQP._solve_axis = original
 
 
 def solve_statuses(instances: Sequence[Instance], spec: CrateConfig, seed: int) -> dict:
-    """Plan and certify ``instances`` as the crate stage does (one process) and count every axis solve's OSQP
-    status and polish outcome, with the iterations and how many reached ``max_iter``."""
-    log: list[tuple[str, int, int]] = []
+    """Plan and certify ``instances`` as the crate stage does (one process) and count every axis solve's outcome,
+    with the median active constraints and the largest KKT stationarity residual of the solved ones."""
+    log: list[AxisResult] = []
     kept = 0
     with _recorded_solves(log):
         for instance in instances:
             kept += len(plan_and_check((instance, spec, seed))[0])
-    iterations = np.array([it for _, _, it in log], dtype=int)
+    solved = [r for r in log if r.status == "solved"]
     return {
         "instances": len(instances), "trajectories": kept, "solves": len(log),
-        "by_status": dict(Counter(f"{status}, {POLISH.get(p, f'polish {p}')}" for status, p, _ in log).most_common()),
-        "median_iterations": float(np.median(iterations)) if len(log) else 0.0,
-        "at_max_iter": int((iterations >= spec.qp.max_iter).sum()),
+        "by_status": dict(Counter(r.status for r in log).most_common()),
+        "median_active": float(np.median([r.active for r in solved])) if solved else 0.0,
+        "max_stationarity": max((r.stationarity for r in solved), default=0.0),
     }  # fmt: skip
 
 
@@ -83,7 +79,8 @@ def compare(a: dict[int, np.ndarray], b: dict[int, np.ndarray]) -> dict:
 
 def status_lines(r: dict) -> list[str]:
     lines = [f"crate QPs: {r['solves']} axis solves over {r['instances']} instances, {r['trajectories']} trajectories "
-             f"kept; median {r['median_iterations']:.0f} ADMM iterations, {r['at_max_iter']} at max_iter"]  # fmt: skip
+             f"kept; solved ones: median {r['median_active']:.0f} active constraints, largest KKT stationarity "
+             f"residual {r['max_stationarity']:.1e} (relative)"]  # fmt: skip
     lines += [f"  {n:6d} ({100 * n / max(r['solves'], 1):5.1f} %)  {key}" for key, n in r["by_status"].items()]
     return lines
 
