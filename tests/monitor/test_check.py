@@ -37,3 +37,12 @@ def test_spot_check_finds_a_wrong_value():
     broken = rho.copy()
     broken[:, 1] += 0.5
     assert rtamt_spot_check(signals, texts, broken, ("x", "y", "z"), 30, np.random.default_rng(1)) == pytest.approx(0.5)
+
+
+def test_ties_at_thresholds_are_stored_as_the_same_number():
+    # Two CPUs' robustness of one tie: exactly 0 and exactly ε⁺ in real arithmetic, a few ulps off in floats.
+    cpu_a = np.array([[-8.881784197001252e-16, 0.05 + 1e-15, 0.1234567894]])
+    cpu_b = np.array([[2.664535259100376e-15, 0.05 - 2e-16, 0.1234567891]])
+    a, b = (robustness_table(np.array([0]), np.arange(3), r).to_pydict()["rho"] for r in (cpu_a, cpu_b))
+    assert a == b == [0.0, 0.05, 0.123456789]
+    assert str(a[0]) == "0.0" and a[0] >= 0 and a[1] >= 0.05  # -0.0 is stored as 0.0; ε⁺ itself is satisfied
