@@ -11,22 +11,20 @@ import sys
 import numpy as np
 import threadpoolctl
 
-from lvla.crate.generate import instance_for, plan_and_check
+from lvla.cli import _scene_instances
+from lvla.crate.generate import plan_and_check
 from lvla.crate.plan import CrateConfig
-from lvla.scenes.model import SceneConfig
-from lvla.scenes.tasks import make_tasks
-from lvla.scenes.warehouse import generate_warehouse
-from lvla.seeds import rng_for
+from lvla.errors import ParamsError
 from tests.defaults import PARAMS
 
 
 def main(out: str, n_tasks: int) -> None:
     params = PARAMS
-    warehouse = generate_warehouse(0, SceneConfig.from_params(params.scenes), rng_for(params.seed, "scenes", 0))
-    tasks = make_tasks(warehouse, rng_for(params.seed, "scenes", "tasks", 0))[:n_tasks]
+    instances = _scene_instances(params)[:n_tasks]  # warehouse-major: warehouse 0's tasks come first
+    if {i.env_id for i in instances} != {0}:
+        raise ParamsError(f"warehouse 0 has fewer than {n_tasks} tasks in params.yaml; ask for fewer")
     spec = CrateConfig.from_params(params.crate, params.rate_hz)
-    positions = [t.position for task in tasks
-                 for t in plan_and_check((instance_for(warehouse, task), spec, params.seed))[0]]  # fmt: skip
+    positions = [t.position for inst in instances for t in plan_and_check((inst, spec, params.seed))[0]]
     np.save(out, np.concatenate(positions))
     print(sorted({i.get("architecture", "?") for i in threadpoolctl.threadpool_info()}))
 

@@ -58,7 +58,9 @@ def bench_reuse(instances: Sequence[Instance], spec: CrateConfig, draws: int = 3
 def _timed_reuse(groups: list, spec: CrateConfig) -> ReuseResult:
     for boxes, reach, durations, picks in groups[:1]:  # warm-up: the first path timed must not pay for first calls
         qp = CorridorQP(boxes, reach, durations, spec.qp)
-        [(qp.solve(s, a), qp.solve_fresh(s, a)) for s, a in picks]
+        for s, a in picks:
+            qp.solve(s, a)
+            qp.solve_fresh(s, a)
     start = time.perf_counter()
     reuse = []
     for boxes, reach, durations, picks in groups:
