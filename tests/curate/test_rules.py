@@ -61,6 +61,17 @@ def test_cap_per_group_is_seeded_and_bounded():
     assert len(picks) > 1  # the subset depends on the seed
 
 
+def test_cap_per_group_moves_one_pick_when_one_formula_leaves():
+    # keyed picks: dropping a formula the cap did not keep changes nothing; dropping a kept one swaps in one
+    combos = pd.DataFrame({"group_id": 0, "formula_id": range(40)})
+    kept = set(cap_per_group(combos, 10, seed=3)["formula_id"])
+    unkept = next(f for f in range(40) if f not in kept)
+    assert set(cap_per_group(combos[combos.formula_id != unkept], 10, seed=3)["formula_id"]) == kept
+    dropped = min(kept)
+    after = set(cap_per_group(combos[combos.formula_id != dropped], 10, seed=3)["formula_id"])
+    assert len(after) == 10 and len(kept - after) == 1 and len(after - kept) == 1
+
+
 def test_groups_by_start_cell():
     lo, hi = np.zeros((4, 3)), np.full((4, 3), 1.0)
     starts = np.array([[0.1, 0.1, 0.5], [0.2, 0.3, 0.5], [0.9, 0.1, 0.5], [0.6, 0.7, 0.5]])

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from lvla.seeds import rng_for
+from lvla.seeds import row_keys, row_uniforms
 
 
 def demos(labelled: pd.DataFrame, combos: pd.DataFrame, lengths: pd.Series, window_stride: int) -> pd.DataFrame:
@@ -28,12 +28,17 @@ def demos(labelled: pd.DataFrame, combos: pd.DataFrame, lengths: pd.Series, wind
     return rows[["traj_id", "formula_id", "group_id"]].assign(window_starts=starts)
 
 
-def balanced_sample(pool: pd.DataFrame, total: int, rng: np.random.Generator) -> pd.DataFrame:
-    """Up to ``total`` rows, half with ρ >= 0 and half with ρ < 0 (fewer when a side runs out), sorted."""
-    positive, negative = pool[pool["rho"] >= 0], pool[pool["rho"] < 0]
+def balanced_sample(pool: pd.DataFrame, total: int, seed: int, stage: str) -> pd.DataFrame:
+    """Up to ``total`` rows, half with ρ >= 0 and half with ρ < 0 (fewer when a side runs out), sorted.
+
+    Each side keeps its rows with the smallest per-(trajectory, formula) seeded keys, so one row more or
+    less in the pool changes at most one pick.
+    """
+    keyed = pool.assign(_key=row_keys(seed, stage, pool["traj_id"].to_numpy(), pool["formula_id"].to_numpy()))
+    positive, negative = keyed[keyed["rho"] >= 0], keyed[keyed["rho"] < 0]
     half = min(total // 2, len(positive), len(negative))
-    picks = [side.iloc[rng.choice(len(side), size=half, replace=False)] for side in (positive, negative)]
-    return pd.concat(picks).sort_values(["traj_id", "formula_id"]).reset_index(drop=True)
+    picks = [side.nsmallest(half, "_key") for side in (positive, negative)]
+    return pd.concat(picks).drop(columns="_key").sort_values(["traj_id", "formula_id"]).reset_index(drop=True)
 
 
 def pretrain_pairs(
@@ -46,11 +51,10 @@ def pretrain_pairs(
     seed: int,
 ) -> pd.DataFrame:
     """S_pre: (traj_id, formula_id, rho, part) with part in train | validation | unseen_parameter."""
-    train = balanced_sample(robustness[robustness["formula_id"].isin(train_ids)], pairs, rng_for(seed, "curate", "pre"))
-    held = rng_for(seed, "curate", "pre", "validation").random(len(train)) < validation_fraction
+    train = balanced_sample(robustness[robustness["formula_id"].isin(train_ids)], pairs, seed, "curate/pre")
+    coin = row_uniforms(seed, "curate/pre/validation", train["traj_id"].to_numpy(), train["formula_id"].to_numpy())
+    held = coin < validation_fraction
     train = train.assign(part=np.where(held, "validation", "train"))
     unseen_pool = robustness[robustness["formula_id"].isin(unseen_parameter_ids)]
-    unseen = balanced_sample(unseen_pool, unseen_pairs, rng_for(seed, "curate", "pre", "unseen")).assign(
-        part="unseen_parameter"
-    )
+    unseen = balanced_sample(unseen_pool, unseen_pairs, seed, "curate/pre/unseen").assign(part="unseen_parameter")
     return pd.concat([train, unseen]).reset_index(drop=True)[["traj_id", "formula_id", "rho", "part"]]

@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from lvla.errors import ParamsError
-from lvla.seeds import derive_seed, rng_for
+from lvla.seeds import derive_seed, row_keys
 
 
 @dataclass(frozen=True)
@@ -62,10 +62,17 @@ def usable(feasibility: pd.DataFrame, max_sat_fraction: float) -> pd.DataFrame:
     return feasibility[(feasibility["n_satisfying"] >= 1) & (frac <= max_sat_fraction)]
 
 
-def round_robin(candidates: pd.DataFrame, key: str, count: int, rng: np.random.Generator) -> pd.DataFrame:
-    """``count`` distinct candidate rows, cycling over the values of ``key`` in a seeded order."""
-    pools = {k: rows.iloc[rng.permutation(len(rows))] for k, rows in candidates.groupby(key, sort=True)}
-    order = [k for k in rng.permutation(sorted(pools))]
+def round_robin(candidates: pd.DataFrame, key: str, count: int, seed: int, stage: str) -> pd.DataFrame:
+    """``count`` distinct candidate rows, cycling over the values of ``key`` in a seeded order.
+
+    Rows and key values are ordered by per-item seeded keys, not permutations, so one candidate more or
+    less moves only the picks of its own key value.
+    """
+    ids = [candidates[c].to_numpy() for c in ("env_id", "task_id", "formula_id")]
+    ranked = candidates.assign(_key=row_keys(seed, stage, *ids)).sort_values("_key", kind="stable")
+    pools = {k: rows.drop(columns="_key") for k, rows in ranked.groupby(key, sort=True)}
+    values = np.array(sorted(pools))
+    order = values[np.argsort(row_keys(seed, f"{stage}/{key}", values), kind="stable")].tolist()
     picked, depth = [], 0
     while len(picked) < count and any(depth < len(p) for p in pools.values()):
         for k in order:
@@ -90,7 +97,7 @@ def choose_entries(
     ]  # fmt: skip
     out = []
     for split, pool, key, count in plan:
-        chosen = round_robin(pool, key, count, rng_for(seed, "curate", "entries", split))
+        chosen = round_robin(pool, key, count, seed, f"curate/entries/{split}")
         if len(chosen) < count:
             raise EntryError(
                 f"only {len(chosen)} feasible, non-trivial {split} entries exist, {count} requested: lower "

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from lvla.seeds import rng_for
+from lvla.seeds import row_keys
 
 
 @dataclass(frozen=True)
@@ -104,12 +104,11 @@ def match_pairs(labelled: pd.DataFrame, combos: pd.DataFrame, starts: pd.DataFra
 
 
 def cap_per_group(combos: pd.DataFrame, limit: int, seed: int) -> pd.DataFrame:
-    """At most ``limit`` formulas per group, chosen by a permutation seeded by (seed, group)."""
-    kept = []
-    for group_id, rows in combos.groupby("group_id", sort=True):
-        if len(rows) <= limit:
-            kept.append(rows)
-            continue
-        order = rng_for(seed, "curate", "group", int(group_id)).permutation(len(rows))[:limit]
-        kept.append(rows.iloc[np.sort(order)])
-    return pd.concat(kept).reset_index(drop=True) if kept else combos.iloc[:0]
+    """At most ``limit`` formulas per group: those with the smallest per-(group, formula) seeded keys.
+
+    Keys rather than a permutation, so that admitting or dropping one formula changes at most one pick.
+    """
+    keys = row_keys(seed, "curate/group", combos["group_id"].to_numpy(), combos["formula_id"].to_numpy())
+    ranked = combos.assign(_key=keys).sort_values(["group_id", "_key"], kind="stable")
+    kept = ranked.groupby("group_id", sort=False).head(limit).sort_index().sort_values("group_id", kind="stable")
+    return kept.drop(columns="_key").reset_index(drop=True)
