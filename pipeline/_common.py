@@ -40,6 +40,18 @@ from lvla import config  # noqa: E402  (after own_src_first, which chooses which
 from lvla.errors import LvlaError, ParamsError  # noqa: E402
 from lvla.tracking import Tracker, stage_tracker  # noqa: E402
 
+
+def loaded_sources(script: str) -> list[Path]:
+    """The stage script and the source file of every ``lvla`` module this process has imported so far."""
+    package = (SRC / "lvla").resolve()
+    files = {Path(script).resolve()}
+    for module in list(sys.modules.values()):
+        path = Path(getattr(module, "__file__", None) or "/").resolve()
+        if path.is_relative_to(package):
+            files.add(path)
+    return sorted(files)
+
+
 PARAMS_FILE = Path("params.yaml")
 DVC_FILE = Path("dvc.yaml")
 _REFERENCE = re.compile(r"\$\{([^}]+)\}")

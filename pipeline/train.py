@@ -7,7 +7,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import torch
-from _common import run_stage
+from _common import loaded_sources, run_stage
 
 from lvla import config
 from lvla.artifacts import write_json
@@ -71,7 +71,7 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
         data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.demos, demos)
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
-    resume = fingerprint(params.model_dump(mode="json"), init)
+    resume = fingerprint(params.model_dump(mode="json"), init, loaded_sources(__file__))
     extra = {"method": asdict(method)}
     for stale in snapshot_paths(io.snapshots):  # a previous run may have kept other steps
         stale.unlink()

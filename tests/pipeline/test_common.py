@@ -123,3 +123,13 @@ def test_own_src_first_names_this_copy_for_the_process_and_its_workers(monkeypat
     _common.own_src_first(tmp_path)
     assert os.environ["PYTHONPATH"] == str(tmp_path)
     assert _common.SRC == ROOT / "src"
+
+
+def test_loaded_sources_are_the_script_and_the_imported_lvla_modules():
+    import lvla.train.loop  # noqa: F401  (imported, so it must be listed)
+
+    sources = _common.loaded_sources(str(ROOT / "pipeline" / "train.py"))
+    package = (ROOT / "src" / "lvla").resolve()
+    assert (ROOT / "pipeline" / "train.py").resolve() in sources
+    assert package / "train" / "loop.py" in sources
+    assert all(p == (ROOT / "pipeline" / "train.py").resolve() or p.is_relative_to(package) for p in sources)

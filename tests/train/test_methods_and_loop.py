@@ -13,7 +13,7 @@ from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.tracking import NullTracker
 from lvla.train.data import bc_samples
-from lvla.train.loop import lr_factor, train_loop
+from lvla.train.loop import fingerprint, lr_factor, train_loop
 from lvla.train.methods import build_policy, method_policy_config
 from lvla.train.objectives import flow_matching_step
 from tests.defaults import loop_config, method, objective_config
@@ -125,3 +125,17 @@ def test_a_state_from_other_inputs_is_ignored(tmp_path, capsys):
     train_loop(policy, step, loop_config(4, warmup=1), NullTracker(), 0, tmp_path / "state.pt", "other", "t")
     assert len(calls) == 4 and "starting over" in capsys.readouterr().err
     assert np.isfinite(sum(p.sum().item() for p in policy.parameters()))
+
+
+def test_the_fingerprint_covers_params_init_and_source_code(tmp_path):
+    a, b = tmp_path / "a.py", tmp_path / "b.py"
+    a.write_text("x = 1\n"), b.write_text("y = 2\n")
+    base = fingerprint({"lr": 1e-3}, None, [a, b])
+    assert fingerprint({"lr": 1e-3}, None, [b, a]) == base  # the order the modules were imported in does not count
+    moved = tmp_path / "copy"
+    moved.mkdir()
+    (moved / "a.py").write_text("x = 1\n"), (moved / "b.py").write_text("y = 2\n")
+    assert fingerprint({"lr": 1e-3}, None, [moved / "a.py", moved / "b.py"]) == base  # nor where the checkout is
+    assert fingerprint({"lr": 2e-3}, None, [a, b]) != base
+    b.write_text("y = 3\n")
+    assert fingerprint({"lr": 1e-3}, None, [a, b]) != base

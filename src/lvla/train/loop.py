@@ -4,8 +4,8 @@ Every ``log_every`` steps the loop logs each loss term, the learning rate, the g
 samples per second to the tracker; a tqdm bar shows the current loss. Every ``save_every`` steps it
 writes its whole state (model, optimiser, schedule, the step's random generator, the step) atomically
 to ``state_path``; a killed run restarted with the same fingerprint continues from there and gives
-the same result as an uninterrupted one. A state with another fingerprint (other params or code
-inputs) is ignored: the run restarts cleanly. The state file is deleted when the run finishes.
+the same result as an uninterrupted one. A state with another fingerprint (other params, init or
+source code) is ignored: the run restarts cleanly. The state file is deleted when the run finishes.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -59,11 +59,14 @@ class LoopConfig:
         return sorted({max(1, round(self.steps * (i + 1) / self.snapshots)) for i in range(self.snapshots)})
 
 
-def fingerprint(params: Mapping[str, Any], init: Path | None) -> str:
-    """What a resumable state must match to be reused: the stage's params and its init checkpoint's bytes."""
+def fingerprint(params: Mapping[str, Any], init: Path | None, code: Iterable[Path] = ()) -> str:
+    """What a resumable state must match to be reused: the stage's params, its init checkpoint's bytes and
+    the bytes of the source files that run it (``code``; their order and location do not matter)."""
     digest = hashlib.sha256(params_hash(params).encode())
     if init is not None:
         digest.update(Path(init).read_bytes())
+    for source in sorted(hashlib.sha256(Path(path).read_bytes()).hexdigest() for path in code):
+        digest.update(source.encode())
     return digest.hexdigest()[:16]
 
 
