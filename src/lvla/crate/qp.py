@@ -67,7 +67,9 @@ class AxisResult:
     """One axis's solve: the control points (or None) and how the optimum was certified."""
 
     x: np.ndarray | None  # (M*(d+1),) control points of this axis; None unless status is "solved"
-    status: str  # "solved" | "infeasible" | "inaccurate" (the optimum misses an original bound)
+    # "solved" | "infeasible" | "inaccurate": DAQP stopped without a certified optimum (cycling, its
+    # iteration limit) or its optimum misses an original bound
+    status: str
     active: int  # constraints active at the optimum
     stationarity: float  # ‖Gz + g + A_zᵀλ‖∞ over the largest of 1, ‖Gz‖∞, ‖g‖∞, ‖A_zᵀλ‖∞: 0 at the optimum
 
