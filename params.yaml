@@ -262,4 +262,4 @@ report:                      # stage `report`: tables and figures, ours beside t
     - [stl_sft, sft_random_encoder]   # does the pre-trained encoder matter?
   example_methods: [base, logic_vla]   # drawn over the scene, entries where the second gains most first
   rollout_examples: 3
-  selection_entries: 12      # every sweep chose on the first 12 Seen entries: comparisons also on the others
+  selection_entries: 0       # Seen entries that chose a swept setting: none of this build (the sweeps chose on older entries)

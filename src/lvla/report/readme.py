@@ -41,9 +41,28 @@ def _paired_markdown(paired: Mapping) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _selection_note(selection_entries: int, paired: Mapping) -> str:
+    """Which Seen entries chose the swept settings, and whether the comparisons below also use the others alone."""
+    if selection_entries == 0:
+        return (
+            "No Seen entry of this run chose a swept setting (`report.selection_entries` is 0: the sweeps chose "
+            "on an earlier build's entries), so every split is free of the selection's luck."
+        )
+    fresh = any(FRESH in per for per in paired.values())
+    after = (
+        "each comparison is also given on the Seen entries after them alone, which chose nothing"
+        if fresh
+        else "the split has no entries after them, so no comparison is free of the selection's luck on Seen"
+    )
+    return (
+        f"Every swept setting was chosen on the Seen split's first {selection_entries} entries "
+        f"(`report.selection_entries`); {after}."
+    )
+
+
 def report_readme(path: Path, tables: Sequence[Table], tables_folder: Path, metrics: Mapping, paired: Mapping,
                   conditioning: pd.DataFrame, flight: pd.DataFrame, pictures: Sequence[Path],
-                  confidence: float) -> Path:  # fmt: skip
+                  confidence: float, selection_entries: int) -> Path:  # fmt: skip
     """The README beside the tables and figures; links are relative to its own folder."""
     main = next(t for t in tables if t.name == "table1_main")
     here = Path(path).parent
@@ -80,8 +99,7 @@ split; a paired difference is Logic-VLA's STL Sat minus the other method's on th
 
 ## Paired comparisons (same entries, same initial states, same seeds)
 
-Every swept setting was chosen on the Seen split's first entries (`report.selection_entries`); where the split
-has more, each comparison is also given on those after them alone, which chose nothing.
+{_selection_note(selection_entries, paired)}
 
 {_paired_markdown(paired)}
 ## Does the policy read the formula?
