@@ -4,7 +4,8 @@
 # Its numbers are not the default run's: the base is under-trained at 2000 + 200 steps (Seen NL task 6.7 % at
 # 1800 steps on the default run's learning curve) and flies worse at 40 actions per query
 # (reports/sweeps/base.md). `make repro PROFILE=quick` on a fresh clone of this 2-core machine: 35 min 45 s
-# including the install, measured before the base had its 200-step second phase (and its extra evaluation).
+# including the install, measured before the base had its 200-step second phase (and its extra evaluation);
+# 63 min 29 s on a 2-vCPU AMD EPYC with AVX2 only, with that phase (2026-12-20: install 3 min 14 s, repro 60 min 15 s).
 curate:
   entries:                   # the default's first 12 / 20 / 12 entries (it has 24 / 40 / 24)
     seen: 12

@@ -45,8 +45,8 @@ def _selection_note(selection_entries: int, paired: Mapping) -> str:
     """Which Seen entries chose the swept settings, and whether the comparisons below also use the others alone."""
     if selection_entries == 0:
         return (
-            "No Seen entry of this run chose a swept setting (`report.selection_entries` is 0: the sweeps chose "
-            "on an earlier build's entries), so every split is free of the selection's luck."
+            "No Seen entry of this run is marked as having chosen a swept setting (`report.selection_entries` is 0: "
+            "the sweeps chose on an earlier build's entries), so no comparison sets entries apart."
         )
     fresh = any(FRESH in per for per in paired.values())
     after = (
