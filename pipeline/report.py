@@ -72,18 +72,8 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
                 figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
                 figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
                 figures.rollouts_figure(examples, io.figures / "rollouts.png")]  # fmt: skip
-    report_readme(
-        io.readme,
-        tables,
-        io.tables,
-        metrics,
-        paired,
-        cond,
-        flight,
-        pictures,
-        e.confidence,
-        params.report.selection_entries,
-    )
+    report_readme(io.readme, tables, io.tables, metrics, paired, cond, flight, pictures, e.confidence,
+                  params.report.selection_entries)  # fmt: skip
     tracker.log_metrics({f"{k}/{s}": v["difference"] for k, per in paired.items() for s, v in per.items()})
     for path in [*written, *pictures, io.readme]:
         tracker.log_artifact(path)

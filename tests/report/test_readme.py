@@ -10,8 +10,9 @@ WITHOUT_FRESH = {"a_vs_b": {"all": {}, "seen": {}}}
 
 
 def test_no_entry_chose_says_so_whatever_the_comparisons_hold():
-    note = _selection_note(0, WITHOUT_FRESH)
-    assert "No Seen entry of this run is marked" in note and "first" not in note
+    for paired in (WITHOUT_FRESH, WITH_FRESH):
+        note = _selection_note(0, paired)
+        assert "No Seen entry of this run is marked" in note and "first" not in note
 
 
 def test_chosen_entries_are_counted_and_the_fresh_comparison_named():
