@@ -112,11 +112,11 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
     pairs: 20000             # S_pre, balanced satisfied / violated, training formulas only
     validation_fraction: 0.1
     unseen_parameter_pairs: 2000   # evaluation-only pairs on Unseen Parameter formulas
-  entries:                   # 24 / 40 / 24 x 5 rollouts: paired 95 % half-widths about 6 points per split (issue 15);
+  entries:                   # 24 / 40 / 24 entries (issue 15); x 3 initial states since issue 31's budget (was 5);
     seen: 24                 # a split's first entries do not change when its count is raised
     unseen_parameter: 40
     unseen_structure: 24
-    initial_states: 5        # closed-loop rollouts per entry
+    initial_states: 3        # closed-loop rollouts per entry (5 gave paired half-widths about 6 points; 3: about 8)
     max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial
 
 encoder:                     # the STL syntax-graph encoder E_STL
@@ -144,7 +144,9 @@ policy:                      # the π0.5-shaped policy; frames at render.resolut
   head_dim: 32
   mlp_ratio: 4
   chunk: 40                  # K actions per query
-  inference_steps: 10        # Euler steps from t = 1 to 0
+  actions_per_token: 4       # ours: an expert token denoises 4 consecutive actions, 10 tokens for K = 40 (π0: 1 each);
+                             # sampling reruns the expert every Euler step, so its token count sets the query's cost
+  inference_steps: 5         # Euler steps from t = 1 to 0 (ours, for the budget: π0 uses 10)
   use_state: true
   use_time: true             # the episode step is part of the state: progress through the task, and STL's clock
   scene_input: referenced    # assets: one token per asset of the scene description (kind, colour, box), a stand-in
@@ -192,60 +194,61 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     # large step and batch, then a second cosine cycle at train.common's lr and batch, where the first has flattened
     base_scratch:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 9000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
+       encoder: pretrained, steps: 2500, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 0.001, batch_size: 64}}   # 9000 steps chosen on Seen (e6)
+       optim: {lr: 0.001, batch_size: 64}}   # 2500 steps: issue 31's 100-minute budget (9000 were chosen on Seen, e6)
     base:
       {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 8000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
+       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}   # 8000 steps chosen on Seen (e7, reports/sweeps/base.md: Seen NL task 81.7 % after its own first phase -> 90.0 %)
-    # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 2000 steps,
-    # chosen on Seen for stl_sft (NL task 70.0 % at 600 steps, 80.0 % at 2000; reports/sweeps/stl_sft.md)
+       optim: {}}   # 1000 steps: the budget (8000 were chosen on Seen, e7: Seen NL task 81.7 % -> 90.0 %)
+    # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 400 steps for
+    # issue 31's budget (2000 were chosen on Seen for stl_sft: NL task 70.0 % at 600 steps, 80.0 % at 2000;
+    # reports/sweeps/stl_sft.md). Stage 2: 200 steps (1000 chosen on Seen).
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     smooth_1x:
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 2000, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 400, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {lr: 3.0e-5}}   # chosen on Seen among 3e-4 / 1e-4 / 3e-5 (reports/sweeps/smooth.md)
     smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 2000, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 400, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {lr: 3.0e-5}}   # chosen on Seen, as smooth_1x's (reports/sweeps/smooth.md)
     logic_vla:
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
-       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
+       encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md;
                                                 # 1000 steps: the two-phase base's re-sweep)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
-       encoder: random, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: random, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {}}
     prompt_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: text, spec_location: prefix,
-       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {}}
     prompt_logic_vla:
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
-       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
+       encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
-       encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
+       encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
        encoder_artifact: artifacts/models/stl_encoder.pt,
        optim: {}}
     action_expert_logic_vla:
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
-       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
+       encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
 

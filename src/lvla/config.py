@@ -302,6 +302,7 @@ class PolicyParams(ParamsSection):
     head_dim: int = Field(ge=4)
     mlp_ratio: int = Field(ge=1)
     chunk: int = Field(ge=1)  # K actions per query
+    actions_per_token: int = Field(ge=1)  # consecutive actions per action-expert token (divides chunk)
     inference_steps: int = Field(ge=1)  # Euler steps
     use_state: bool  # a drone-state token in the prefix
     use_time: bool  # the episode step is part of the state token (progress through the task, the formula's clock)
@@ -519,6 +520,11 @@ class Params(ParamsSection):
             raise ValueError(
                 f"curate.window_stride: {self.curate.window_stride} must be a multiple of render.stride "
                 f"({self.render.stride}) so every window start has rendered frames"
+            )
+        if self.policy.chunk % self.policy.actions_per_token:
+            raise ValueError(
+                f"policy.actions_per_token: {self.policy.actions_per_token} must divide policy.chunk "
+                f"({self.policy.chunk}): each expert token carries that many whole actions"
             )
         if self.eval.actions_per_query > self.policy.chunk:
             raise ValueError(

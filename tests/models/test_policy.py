@@ -67,6 +67,42 @@ def test_forward_is_deterministic_with_fixed_noise_and_time():
     assert not torch.equal(a, c)
 
 
+def test_one_prefix_for_several_chunks_equals_a_forward_pass_each():
+    policy = Policy(SMALL).eval()
+    noise, time = _fixed(SMALL)
+    batch = _batch(SMALL)
+    other = torch.flip(batch["actions"], dims=[0])
+    pos, neg = policy.flow_losses(batch, (batch["actions"], other), noise, time)
+    want_pos, _ = policy(batch, reduction="none", noise=noise, time=time)
+    want_neg, _ = policy({**batch, "actions": other}, reduction="none", noise=noise, time=time)
+    torch.testing.assert_close(pos, want_pos, rtol=0, atol=0)
+    torch.testing.assert_close(neg, want_neg, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("per_token", [1, 2, 8])
+def test_action_tokens_carry_consecutive_actions(per_token):
+    cfg = replace(SMALL, actions_per_token=per_token)
+    policy = Policy(cfg).eval()
+    assert policy.action_position.shape[1] == cfg.chunk // per_token == cfg.action_tokens
+    assert policy.action_in.in_features == 3 * per_token and policy.action_out.out_features == 3 * per_token
+    noise, _ = _fixed(cfg)
+    assert policy.sample_actions(_batch(cfg), noise=noise).shape == (3, cfg.chunk, 3)
+    # the velocity of action k depends on the noisy action k' only through the tokens: perturbing the last action
+    # changes the whole last token's output at once
+    cache = policy.encode_prefix(_batch(cfg))
+    t = torch.full((3,), 0.5)
+    x = noise.clone()
+    bumped = x.clone()
+    bumped[:, -1] += 1.0
+    moved = (policy.velocity(cache, bumped, t) - policy.velocity(cache, x, t)).abs().sum(dim=(0, 2)) > 0
+    assert moved[-per_token:].all()
+
+
+def test_actions_per_token_must_divide_the_chunk():
+    with pytest.raises(ValueError, match="actions_per_token must divide the chunk of 8, got 3"):
+        replace(SMALL, actions_per_token=3)
+
+
 def test_block_mask_and_split_attention_equal_one_masked_attention():
     prefix_mask = torch.tensor([[True, True, False, True]])
     mask = block_mask(prefix_mask, 2)[0]

@@ -85,3 +85,9 @@ def test_text_is_deterministic(warehouse):
     again = generate_warehouse(0, scene_config(), np.random.default_rng(0))
     assert warehouse_mjcf(warehouse) == warehouse_mjcf(again)
     assert "e-" not in warehouse_mjcf(warehouse)  # no float noise such as 1.0000000000000002e-05
+
+
+def test_the_offscreen_buffer_is_not_multisampled(warehouse):
+    # the render stage and the closed loop both load this file: one setting gives both the same frames
+    model = mujoco.MjModel.from_xml_string(warehouse_mjcf(warehouse))
+    assert model.vis.quality.offsamples == 0

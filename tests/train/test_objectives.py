@@ -44,14 +44,14 @@ def test_pairs_share_gamma_and_epsilon_across_windows_and_models():
     seen = []
 
     class Recorder(torch.nn.Module):
-        def forward(self, batch, reduction="mean", noise=None, time=None):
-            seen.append((noise, time))
-            return torch.zeros(noise.shape[0]), {}
+        def flow_losses(self, batch, chunks, noise, time):
+            seen.append((chunks, noise, time))
+            return [torch.zeros(noise.shape[0]) for _ in chunks]
 
-    for model in (Recorder(), Recorder()):  # current and reference, both actions
-        for actions in (a_pos, a_neg):
-            trajectory_losses(model, batch, actions, eps, gamma, 3, 3)
-    assert all(n is eps and t is gamma for n, t in seen) and len(seen) == 4
+    for model in (Recorder(), Recorder()):  # current and reference: one prefix for both actions
+        trajectory_losses(model, batch, a_pos, a_neg, eps, gamma, 3, 3)
+    assert len(seen) == 2 and all(n is eps and t is gamma for _, n, t in seen)
+    assert all(c[0] is a_pos and c[1] is a_neg for c, _, _ in seen)
     # every window's context comes from the satisfying rollout: its frames, its state
     np.testing.assert_array_equal(
         batch["ego"][:3].numpy()[:, 0, 0], demos.ego[[demos.frame_index[(1, s)] for s in (0, 10, 20)], 0, 0]

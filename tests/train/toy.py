@@ -13,7 +13,7 @@ from tests.defaults import encoder_config, policy_config
 from tests.sim.scenes import one_box
 
 CFG = policy_config(resolution=16, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=6,
-                   inference_steps=2, max_instruction_tokens=16, max_formula_tokens=48,
+                   actions_per_token=2, inference_steps=2, max_instruction_tokens=16, max_formula_tokens=48,
                    encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
 FORMULAS = {0: "eventually[0:20](x >= 2.0)", 1: "always[0:30](z <= 1.5)"}
 NORM = Normalizer(

@@ -17,6 +17,7 @@ model); actions are (B, K, 3). Contract as LeRobot / openpi:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -45,6 +46,7 @@ class PolicyConfig:
     head_dim: int
     mlp_ratio: int
     chunk: int  # K: actions per query (the paper executes 40 at 10 Hz)
+    actions_per_token: int  # consecutive actions one expert token denoises (ours: 1 is π0's one token per action)
     inference_steps: int  # Euler steps from t = 1 to 0
     use_state: bool  # a state token in the prefix
     use_time: bool  # the episode time is part of the state (the task's progress, and STL's clock)
@@ -75,6 +77,13 @@ class PolicyConfig:
             raise ValueError(f"spec_location must be prefix or action_expert, got {self.spec_location!r}")
         if self.scene_input not in ("referenced", "assets", "none"):
             raise ValueError(f"scene_input must be referenced, assets or none, got {self.scene_input!r}")
+        if self.actions_per_token < 1 or self.chunk % self.actions_per_token:
+            raise ValueError(f"actions_per_token must divide the chunk of {self.chunk}, got {self.actions_per_token}")
+
+    @property
+    def action_tokens(self) -> int:
+        """Expert tokens per chunk: K / actions_per_token."""
+        return self.chunk // self.actions_per_token
 
     @property
     def state_dim(self) -> int:
@@ -105,8 +114,11 @@ class Policy(nn.Module):
             spec_width = cfg.width if cfg.spec_location == "prefix" else cfg.expert_width
             self.stl_encoder = STLEncoder(cfg.encoder)
             self.spec_projection = nn.Linear(cfg.encoder.out_dim, cfg.n_spec * spec_width)
-        self.action_in = nn.Linear(ACTION_DIM, cfg.expert_width)
-        self.action_position = nn.Parameter(torch.randn(1, cfg.chunk, cfg.expert_width) * 0.02)
+        # An expert token carries actions_per_token consecutive actions: the expert's cost falls with its token
+        # count, which dominates sampling (every Euler step reruns the expert, the prefix runs once).
+        group = cfg.actions_per_token * ACTION_DIM
+        self.action_in = nn.Linear(group, cfg.expert_width)
+        self.action_position = nn.Parameter(torch.randn(1, cfg.action_tokens, cfg.expert_width) * 0.02)
         self.time_mlp = nn.Sequential(nn.Linear(cfg.expert_width, cfg.expert_width), nn.SiLU(),
                                       nn.Linear(cfg.expert_width, cfg.expert_width))  # fmt: skip
         self.layers = nn.ModuleList(
@@ -114,7 +126,7 @@ class Policy(nn.Module):
                        cfg.lora_prefix_alpha, cfg.lora_expert_rank, cfg.lora_expert_alpha)
             for _ in range(cfg.layers)
         )  # fmt: skip
-        self.action_out = nn.Linear(cfg.expert_width, ACTION_DIM)
+        self.action_out = nn.Linear(cfg.expert_width, group)
 
     # -- conditioning -----------------------------------------------------------------------------
     def spec_tokens(self, batch: dict[str, Any]) -> torch.Tensor | None:
@@ -164,14 +176,15 @@ class Policy(nn.Module):
     # -- denoiser ---------------------------------------------------------------------------------
     def velocity(self, cache: dict[str, Any], x_t: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
         """v_θ(x_t, t | o, l, φ): (B, K, 3)."""
-        a = self.action_in(x_t) + self.action_position
+        b, n = x_t.shape[0], self.cfg.action_tokens
+        a = self.action_in(x_t.reshape(b, n, -1)) + self.action_position
         extra = cache["expert_spec"]
         if extra is not None:
             a = torch.cat([extra, a], dim=1)
         cond = self.time_mlp(sinusoidal(t, self.cfg.expert_width))
         for layer, (k, v) in zip(self.layers, cache["kv"], strict=True):
             a = layer.expert_step(a, cond, k, v, cache["mask"])
-        return self.action_out(a[:, -self.cfg.chunk :])
+        return self.action_out(a[:, -n:]).reshape(b, self.cfg.chunk, ACTION_DIM)
 
     def forward(
         self,
@@ -184,10 +197,20 @@ class Policy(nn.Module):
         actions = batch["actions"]
         noise = torch.randn_like(actions) if noise is None else noise
         time = sample_time(actions.shape[0], device=actions.device) if time is None else time
-        v = self.velocity(self.encode_prefix(batch), noisy_actions(actions, noise, time), time)
-        per_sample = (v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2))
+        (per_sample,) = self.flow_losses(batch, (actions,), noise, time)
         loss = per_sample.mean() if reduction == "mean" else per_sample
         return loss, {"flow_matching_loss": float(per_sample.mean().detach())}
+
+    def flow_losses(self, batch: dict[str, Any], chunks: Sequence[torch.Tensor], noise: torch.Tensor,
+                    time: torch.Tensor) -> list[torch.Tensor]:  # fmt: skip
+        """Per-sample flow-matching losses (B,) of each of ``chunks`` (B, K, 3) in the same contexts, noise and
+        times: the prefix is encoded once for all of them (IPO scores a⁺ and a⁻ in one context o⁺)."""
+        cache = self.encode_prefix(batch)
+        out = []
+        for actions in chunks:
+            v = self.velocity(cache, noisy_actions(actions, noise, time), time)
+            out.append((v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2)))
+        return out
 
     @torch.no_grad()
     def sample_actions(self, batch: dict[str, Any], noise: torch.Tensor | None = None) -> torch.Tensor:

@@ -39,6 +39,7 @@ WALL_GROUP = 2  # geom group of walls and ceiling (the room-view camera hides it
 FLOOR_RGB = ((0.42, 0.42, 0.45), (0.30, 0.30, 0.33))  # two mid greys, unlike any palette colour
 TARGET_RGBA = (0.2, 0.9, 0.2, 0.3)
 START_RGBA = (0.9, 0.9, 0.2, 0.3)
+OFFSCREEN_SAMPLES = 0  # multisamples of the offscreen render buffer (see _header)
 
 
 def _fmt(values: Iterable[float]) -> str:
@@ -75,6 +76,10 @@ def _header(warehouse: Warehouse, extra_assets: str) -> list[str]:
         '  <option timestep="0.01" gravity="0 0 -9.81"/>',
         "  <visual>",
         '    <headlight ambient="0.35 0.35 0.35" diffuse="0.4 0.4 0.4" specular="0.1 0.1 0.1"/>',
+        # No multisampling of the offscreen buffer (MuJoCo's default is 4): on a CPU renderer it costs 2.7x in frame
+        # rate, and the render stage and the closed loop both load this file, so training and evaluation see the
+        # same (aliased) frames.
+        f'    <quality offsamples="{OFFSCREEN_SAMPLES}"/>',
         "  </visual>",
         "  <default>",
         '    <default class="static">',

@@ -115,11 +115,13 @@ def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, sam
     return loss, {"flow_matching_loss": float(fm.detach()), "smooth_rho": float(rho.mean().detach())}, len(rows)
 
 
-def trajectory_losses(policy: Policy, batch: dict[str, Any], actions: torch.Tensor, noise: torch.Tensor,
-                      time: torch.Tensor, pairs: int, windows: int) -> torch.Tensor:  # fmt: skip
-    """ℓ̄ per pair (P,): the flow-matching loss of ``actions`` averaged over each pair's windows."""
-    per_sample, _ = policy({**batch, "actions": actions}, reduction="none", noise=noise, time=time)
-    return per_sample.view(pairs, windows).mean(dim=1)
+def trajectory_losses(policy: Policy, batch: dict[str, Any], a_pos: torch.Tensor, a_neg: torch.Tensor,
+                      noise: torch.Tensor, time: torch.Tensor, pairs: int,
+                      windows: int) -> tuple[torch.Tensor, torch.Tensor]:  # fmt: skip
+    """(ℓ̄⁺, ℓ̄⁻) per pair (P,): the flow-matching losses of a⁺ and a⁻ averaged over each pair's windows, both in the
+    contexts of ``batch`` (o⁺), whose prefix is encoded once."""
+    pos, neg = policy.flow_losses(batch, (a_pos, a_neg), noise, time)
+    return pos.view(pairs, windows).mean(dim=1), neg.view(pairs, windows).mean(dim=1)
 
 
 def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s: ObjectiveConfig,
@@ -146,11 +148,9 @@ def ipo_step(policy: Policy, reference: Policy, processor: Processor, demos: Dem
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
     batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
     p, w = len(picked), s.windows
-    cur_pos = trajectory_losses(policy, batch, a_pos, eps, gamma, p, w)
-    cur_neg = trajectory_losses(policy, batch, a_neg, eps, gamma, p, w)
+    cur_pos, cur_neg = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, p, w)
     with torch.no_grad():
-        ref_pos = trajectory_losses(reference, batch, a_pos, eps, gamma, p, w)
-        ref_neg = trajectory_losses(reference, batch, a_neg, eps, gamma, p, w)
+        ref_pos, ref_neg = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, p, w)
     loss, terms = ipo_objective(cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta,
                                 s.anchor_weight)  # fmt: skip
     logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
@@ -182,8 +182,8 @@ def preference_fractions(
     for start in range(0, len(pairs), s.pairs_per_step):
         chunk = pairs[start : start + s.pairs_per_step]
         batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, chunk, s, generator, device)
-        cp, cn, rp, rn = (trajectory_losses(m, batch, a, eps, gamma, len(chunk), s.windows)
-                          for m in (policy, reference) for a in (a_pos, a_neg))  # fmt: skip
+        cp, cn = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows)
+        rp, rn = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows)
         gaps.append(s.ipo_beta * ((rp - cp) - (rn - cn)) > 0)
         cur.append(cp < cn)
         ref.append(rp < rn)
