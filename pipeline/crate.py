@@ -19,8 +19,9 @@ from lvla.tracking import Tracker
 def crate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     scenes = read_scenes(io.envs, io.tasks)
     instances = [instance_for(scenes.warehouses[t.env_id], t) for t in scenes.tasks.values()]
-    trajectories, per_task = generate(instances, CrateConfig.from_params(params.crate, params.rate_hz), params.seed,
-                                      **fan_out_options(params))  # fmt: skip
+    trajectories, per_task = generate(
+        instances, CrateConfig.from_params(params.crate, params.rate_hz), params.seed, **fan_out_options(params)
+    )
     totals = {k: sum(row[k] for row in per_task) for k in COUNT_KEYS}
     if not trajectories:
         raise ParamsError(

@@ -16,8 +16,7 @@ from lvla.scenes.tables import read_warehouses
 from lvla.stl.tables import BANK_SCHEMA
 from lvla.tracking import Tracker
 
-PATHS = ("trajectories", "envs", "robustness", "bank", "groups", "demos", "pairs", "pretrain", "entries",
-         "stats")  # fmt: skip
+PATHS = ("trajectories", "envs", "robustness", "bank", "groups", "demos", "pairs", "pretrain", "entries", "stats")
 
 
 def curate_stage(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
@@ -27,9 +26,13 @@ def curate_stage(params: config.Params, tracker: Tracker, io: SimpleNamespace) -
     robustness = read_table(io.robustness, ROBUSTNESS_SCHEMA, "monitor").to_pandas()
     bank = read_table(io.bank, BANK_SCHEMA, "formulas").to_pandas()
     out = curate(rollouts, regions, robustness, bank, CurateConfig.from_params(params.curate), params.seed)
-    for path, frame, schema in ((io.groups, out.groups, GROUPS_SCHEMA), (io.demos, out.demos, DEMOS_SCHEMA),
-                                (io.pairs, out.pairs, PAIRS_SCHEMA), (io.pretrain, out.pretrain, PRETRAIN_SCHEMA),
-                                (io.entries, out.entries, ENTRIES_SCHEMA)):  # fmt: skip
+    for path, frame, schema in (
+        (io.groups, out.groups, GROUPS_SCHEMA),
+        (io.demos, out.demos, DEMOS_SCHEMA),
+        (io.pairs, out.pairs, PAIRS_SCHEMA),
+        (io.pretrain, out.pretrain, PRETRAIN_SCHEMA),
+        (io.entries, out.entries, ENTRIES_SCHEMA),
+    ):
         write_parquet(frame, path, schema)
     write_json(out.stats, io.stats)
     ours = out.stats["ours"]

@@ -31,8 +31,10 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     stage = f"train@{io.key}"
     policy, _, _ = load_policy(io.checkpoint, stage)  # a missing or damaged checkpoint fails here, before any rollout
     if policy.cfg.resolution != params.render.resolution:
-        raise ArtifactError(f"{io.checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
-                            f"{params.render.resolution}; rerun `dvc repro {stage}`")  # fmt: skip
+        raise ArtifactError(
+            f"{io.checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
+            f"{params.render.resolution}; rerun `dvc repro {stage}`"
+        )
     s, signals = EvalConfig.from_params(params), tuple(params.stl.signals)
     scenes = read_scenes(io.envs, io.tasks)
     entries = read_entries(io.entries, scenes, io.bank)
@@ -40,9 +42,19 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     reads = reads_formula(policy.cfg.spec_input)  # an STL-blind policy's swapped rollouts are its own
     groups = (entries, swapped) if reads else (entries,)
     # The checkpoint path is absolute: a Dask worker loads it from its own working directory.
-    jobs = [WarehouseJob(str(io.checkpoint.resolve()), stage, read_mjcf(io.mjcf, env), scenes.warehouses[env],
-                         tuple(group[env]), s, signals)
-            for group in groups for env in sorted(group)]  # fmt: skip
+    jobs = [
+        WarehouseJob(
+            str(io.checkpoint.resolve()),
+            stage,
+            read_mjcf(io.mjcf, env),
+            scenes.warehouses[env],
+            tuple(group[env]),
+            s,
+            signals,
+        )
+        for group in groups
+        for env in sorted(group)
+    ]
     parts = fan_out(run_job, jobs, desc=f"eval@{io.key}", **fan_out_options(params))
     own = [r for part in parts[: len(entries)] for r in part]
     other = [r for part in parts[len(entries) :] for r in part] if reads else own
@@ -53,15 +65,18 @@ def evaluate(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     own_frame, other_frame = table.to_pandas(), other_table.to_pandas()
     summary = summarize(own_frame, seed, e.bootstrap_resamples, e.confidence)
     counts = swapped_count(swapped)
-    for split, c in conditioning(own_frame, other_frame, seed, e.bootstrap_resamples,
-                                 e.confidence).items():  # fmt: skip
-        summary[split] |= {"swapped_stl_sat": c["swapped_stl_sat"], "swapped_stl_sat_ci": c["swapped_stl_sat_ci"],
-                           "conditioning_gap": c["gap"], "swapped_entries": counts.get(split, 0)}  # fmt: skip
+    for split, c in conditioning(own_frame, other_frame, seed, e.bootstrap_resamples, e.confidence).items():
+        summary[split] |= {
+            "swapped_stl_sat": c["swapped_stl_sat"],
+            "swapped_stl_sat_ci": c["swapped_stl_sat_ci"],
+            "conditioning_gap": c["gap"],
+            "swapped_entries": counts.get(split, 0),
+        }
     write_json(summary, io.summary)
-    tracker.log_metrics({f"{split}/{k}": v for split, m in summary.items() for k, v in m.items()
-                         if isinstance(v, (int, float))}
-                        | {f"{split}/conditioning_gap": m["conditioning_gap"]["difference"]
-                           for split, m in summary.items()})  # fmt: skip
+    tracker.log_metrics(
+        {f"{split}/{k}": v for split, m in summary.items() for k, v in m.items() if isinstance(v, (int, float))}
+        | {f"{split}/conditioning_gap": m["conditioning_gap"]["difference"] for split, m in summary.items()}
+    )
     tracker.log_dict(summary, "eval_metrics.json")
     sat = ", ".join(f"{split} {m['stl_sat']:.1f}%" for split, m in summary.items())
     gap = ", ".join(f"{split} {m['conditioning_gap']['difference']:+.1f}" for split, m in summary.items())

@@ -18,8 +18,10 @@ def formulas(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> st
     try:
         bank = build_bank(BankConfig.from_params(params.formulas, params.stl.signals), params.seed)
     except BankError as err:
-        raise ParamsError(f"{err}. Params: formulas.thresholds, formulas.threshold_decimals, formulas.max_horizon, "
-                          "formulas.per_structure") from None  # fmt: skip
+        raise ParamsError(
+            f"{err}. Params: formulas.thresholds, formulas.threshold_decimals, formulas.max_horizon, "
+            "formulas.per_structure"
+        ) from None
     write_parquet(bank, io.bank, BANK_SCHEMA)
     per_split = split_counts(bank)
     held_out = structures_of(bank, "unseen_structure").tolist()

@@ -27,10 +27,17 @@ def monitor(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str
     started = time.perf_counter()
     rho = robustness_matrix(signals, bank.text.tolist(), names, cfg.backend)
     seconds = time.perf_counter() - started
-    worst = rtamt_spot_check(signals, bank.text.tolist(), rho, names, cfg.rtamt_check_pairs,
-                             rng_for(params.seed, "monitor", "rtamt_check"))  # fmt: skip
-    tracker.log_metrics({"evaluations": rho.size, "evaluations_per_s": rho.size / seconds, "rtamt_max_abs_diff": worst,
-                         "satisfied_fraction": float((rho >= 0).mean())})  # fmt: skip
+    worst = rtamt_spot_check(
+        signals, bank.text.tolist(), rho, names, cfg.rtamt_check_pairs, rng_for(params.seed, "monitor", "rtamt_check")
+    )
+    tracker.log_metrics(
+        {
+            "evaluations": rho.size,
+            "evaluations_per_s": rho.size / seconds,
+            "rtamt_max_abs_diff": worst,
+            "satisfied_fraction": float((rho >= 0).mean()),
+        }
+    )
     require_rtamt_agreement(worst)
     traj_ids = trajectories.column("traj_id").to_numpy()
     write_parquet(robustness_table(traj_ids, bank.formula_id.to_numpy(), rho), io.robustness, ROBUSTNESS_SCHEMA)

@@ -25,8 +25,9 @@ def pretrain_stage(params: config.Params, tracker: Tracker, io: SimpleNamespace)
     encoder, history = pretrain_encoder(encoder_cfg, train_cfg, params.stl.signals, texts, signals, pairs, tracker)
     save_encoder(encoder, encoder_cfg, params.stl.signals, io.encoder)
     final = {k: v for k, v in history[-1].items() if k != "epoch"}
-    write_json({**finite(final), "epochs": train_cfg.epochs, "initial_train_loss": history[0]["train_loss"]},
-               io.metrics)  # fmt: skip
+    write_json(
+        {**finite(final), "epochs": train_cfg.epochs, "initial_train_loss": history[0]["train_loss"]}, io.metrics
+    )
     tracker.log_dict({"history": [finite(h) for h in history]}, "pretrain_history.json")
     tracker.log_artifact(io.encoder)
     tracker.log_artifact(io.metrics)

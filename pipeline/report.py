@@ -32,14 +32,28 @@ from lvla.scenes.tables import read_scenes
 from lvla.stl.tables import BANK_SCHEMA
 from lvla.tracking import Tracker
 
-PATHS = ("paper", "eval", "entries", "stats", "trajectories", "bank", "envs", "tasks", "tables", "figures", "readme",
-         "paired")  # fmt: skip
+PATHS = (
+    "paper",
+    "eval",
+    "entries",
+    "stats",
+    "trajectories",
+    "bank",
+    "envs",
+    "tasks",
+    "tables",
+    "figures",
+    "readme",
+    "paired",
+)
 
 
 def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     if not io.paper.is_file():
-        raise ArtifactError(f"missing {io.paper}: the paper's printed numbers are part of the repository; restore it "
-                            f"with `git checkout -- {io.paper}`")  # fmt: skip
+        raise ArtifactError(
+            f"missing {io.paper}: the paper's printed numbers are part of the repository; restore it "
+            f"with `git checkout -- {io.paper}`"
+        )
     paper, methods, e = read_json(io.paper, "the repository (git checkout)"), list(params.train.methods), params.eval
     rollouts = {m: read_parquet(rollouts_path(io.eval, m), ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
     swapped = {m: read_parquet(swapped_path(io.eval, m), ROLLOUTS_SCHEMA, f"eval@{m}") for m in methods}
@@ -52,8 +66,12 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     trajectories = read_table(io.trajectories, TRAJECTORIES_SCHEMA, "crate")
     counts = dataset_counts(entries, bank, trajectories, read_json(io.stats, "curate")["ours"])
     try:
-        tables = [main_table(metrics, paper), safety_table(metrics, paper), *ablation_tables(metrics, paper),
-                  dataset_table(counts, paper)]  # fmt: skip
+        tables = [
+            main_table(metrics, paper),
+            safety_table(metrics, paper),
+            *ablation_tables(metrics, paper),
+            dataset_table(counts, paper),
+        ]
     except KeyError as err:
         raise ArtifactError(f"report: {err.args[0]}") from None
     written = [p for t in tables for p in write_table(t, io.tables)]
@@ -61,19 +79,38 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     written += write_conditioning(cond, io.tables)
     flight = flight_frame(rollouts)
     written += write_flight(flight, io.tables)
-    paired = paired_comparisons(rollouts, params.report.comparisons, params.seed, e.bootstrap_resamples, e.confidence,
-                                params.report.selection_entries)  # fmt: skip
+    paired = paired_comparisons(
+        rollouts,
+        params.report.comparisons,
+        params.seed,
+        e.bootstrap_resamples,
+        e.confidence,
+        params.report.selection_entries,
+    )
     write_json(paired, io.paired)
     scenes, texts = read_scenes(io.envs, io.tasks), dict(zip(bank.formula_id, bank.text, strict=True))
-    examples = figures.rollout_examples(entries, rollouts, scenes, texts, params.report.example_methods,
-                                        params.report.rollout_examples)  # fmt: skip
+    examples = figures.rollout_examples(
+        entries, rollouts, scenes, texts, params.report.example_methods, params.report.rollout_examples
+    )
     first = scenes.warehouses[min(scenes.warehouses)]
-    pictures = [warehouse_tasks_figure(first, scenes.tasks.values(), trajectories, io.figures / "tasks.png"),
-                figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
-                figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
-                figures.rollouts_figure(examples, io.figures / "rollouts.png")]  # fmt: skip
-    report_readme(io.readme, tables, io.tables, metrics, paired, cond, flight, pictures, e.confidence,
-                  params.report.selection_entries)  # fmt: skip
+    pictures = [
+        warehouse_tasks_figure(first, scenes.tasks.values(), trajectories, io.figures / "tasks.png"),
+        figures.ablation_bars(metrics, paper, io.figures / "ablations.png"),
+        figures.rho_histograms(rollouts, io.figures / "rho_histograms.png"),
+        figures.rollouts_figure(examples, io.figures / "rollouts.png"),
+    ]
+    report_readme(
+        io.readme,
+        tables,
+        io.tables,
+        metrics,
+        paired,
+        cond,
+        flight,
+        pictures,
+        e.confidence,
+        params.report.selection_entries,
+    )
     tracker.log_metrics({f"{k}/{s}": v["difference"] for k, per in paired.items() for s, v in per.items()})
     for path in [*written, *pictures, io.readme]:
         tracker.log_artifact(path)

@@ -37,8 +37,9 @@ def scenes(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
             tmp.write_text(complete_mjcf(w))  # the warehouse with the drone and both cameras
     obstacles = sum(len(w.obstacles) for w in warehouses) / len(warehouses)
     targets = sum(len(w.targets) for w in warehouses) / len(warehouses)
-    tracker.log_metrics({"envs": len(warehouses), "tasks": len(tasks), "obstacles_per_env": obstacles,
-                         "targets_per_env": targets})  # fmt: skip
+    tracker.log_metrics(
+        {"envs": len(warehouses), "tasks": len(tasks), "obstacles_per_env": obstacles, "targets_per_env": targets}
+    )
     tracker.log_artifact(io.tasks)
     return f"{len(warehouses)} warehouses ({obstacles:.1f} obstacles, {targets:.1f} targets each), {len(tasks)} tasks"
 

@@ -23,8 +23,22 @@ from lvla.train.methods import MethodConfig, build_policy, method_policy_config
 from lvla.train.objectives import ObjectiveConfig, preference_fractions, step_for
 from lvla.train.settings import objective_settings, optimisation
 
-PATHS = ("frames", "trajectories", "envs", "tasks", "bank", "demos", "pairs", "init", "stl_encoder", "encoder",
-         "checkpoint", "snapshots", "metrics", "state")  # fmt: skip
+PATHS = (
+    "frames",
+    "trajectories",
+    "envs",
+    "tasks",
+    "bank",
+    "demos",
+    "pairs",
+    "init",
+    "stl_encoder",
+    "encoder",
+    "checkpoint",
+    "snapshots",
+    "metrics",
+    "state",
+)
 
 
 def _method(params: config.Params, io: SimpleNamespace) -> config.MethodParams:
@@ -47,8 +61,16 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     cfg = method_policy_config(method, base)
     seed = derive_seed(params.seed, "train", io.key) % 2**63
     device = torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    demos = read_demonstrations(io.trajectories, io.envs, io.tasks, io.bank, io.frames, params.render.resolution,
-                                cfg.chunk, params.monitor.episode_steps)  # fmt: skip
+    demos = read_demonstrations(
+        io.trajectories,
+        io.envs,
+        io.tasks,
+        io.bank,
+        io.frames,
+        params.render.resolution,
+        cfg.chunk,
+        params.monitor.episode_steps,
+    )
     init = io.init if method.init else None
     policy, normalizer, reference = build_policy(method, cfg, init, io.stl_encoder, seed)
     normalizer = normalizer or fit_normalizer(demos, cfg.use_time)  # base: the statistics of all demonstrations

@@ -61,8 +61,9 @@ def pretrain_config(**changes: Any) -> PretrainConfig:
 def policy_config(**changes: Any) -> PolicyConfig:
     """The default policy config; ``encoder`` may be given as a dict of encoder_config changes."""
     encoder = changes.pop("encoder", {})
-    base = PolicyConfig.from_params(PARAMS.policy, PARAMS.encoder.architecture, PARAMS.render.resolution,
-                                    len(PARAMS.stl.signals))  # fmt: skip
+    base = PolicyConfig.from_params(
+        PARAMS.policy, PARAMS.encoder.architecture, PARAMS.render.resolution, len(PARAMS.stl.signals)
+    )
     return replace(base, encoder=encoder_config(**encoder) if isinstance(encoder, dict) else encoder, **changes)
 
 

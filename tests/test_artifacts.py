@@ -106,8 +106,12 @@ def test_the_same_checkpoint_state_gives_the_same_bytes(tmp_path):
 def test_data_frames_with_numpy_list_cells_and_arrow_tables_convert_alike():
     import numpy as np
 
-    schema = pa.schema([pa.field("id", pa.int16(), nullable=False),
-                        pa.field("starts", pa.list_(pa.list_(pa.float64(), 3)), nullable=False)])  # fmt: skip
+    schema = pa.schema(
+        [
+            pa.field("id", pa.int16(), nullable=False),
+            pa.field("starts", pa.list_(pa.list_(pa.float64(), 3)), nullable=False),
+        ]
+    )
     frame = pd.DataFrame({"starts": [np.zeros((2, 3)), np.ones((1, 3))], "id": np.array([7, 8], dtype=np.int64)})
     table = to_table(frame, schema)
     assert table.schema == schema and table.column("starts").to_pylist()[1] == [[1.0, 1.0, 1.0]]

@@ -62,8 +62,14 @@ def test_sweep_prints_and_writes_the_table_from_saved_dvc_json(tmp_path, capsys)
     seen = {k: 50.0 for k in ("stl_sat", "nl_task", "collision")} | {
         f"{k}_ci": [45.0, 55.0] for k in ("stl_sat", "nl_task", "collision")
     }
-    state = {"rev": "0123456789", "name": None, "data": {"params": {"params.yaml": {"data": {"seed": 0}}},
-             "metrics": {"reports/metrics/logic_vla.json": {"data": {"seen": seen}}}}}  # fmt: skip
+    state = {
+        "rev": "0123456789",
+        "name": None,
+        "data": {
+            "params": {"params.yaml": {"data": {"seed": 0}}},
+            "metrics": {"reports/metrics/logic_vla.json": {"data": {"seen": seen}}},
+        },
+    }
     shown = tmp_path / "exps.json"
     shown.write_text(json.dumps([state]))
     assert main(["sweep", "logic_vla", "--json", str(shown), "--out", str(tmp_path / "t.md")]) == 0

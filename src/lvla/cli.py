@@ -13,8 +13,11 @@ from lvla import config
 from lvla.errors import LvlaError, ParamsError
 
 # Where `dvc repro` puts the artifacts the commands read (dvc.yaml's vars; tests/test_cli.py checks them).
-ARTIFACT_DEFAULTS = {"envs": "artifacts/scenes/envs.parquet", "tasks": "artifacts/scenes/tasks.parquet",
-                     "trajectories": "artifacts/crate/trajectories.parquet"}  # fmt: skip
+ARTIFACT_DEFAULTS = {
+    "envs": "artifacts/scenes/envs.parquet",
+    "tasks": "artifacts/scenes/tasks.parquet",
+    "trajectories": "artifacts/crate/trajectories.parquet",
+}
 
 
 def _params_check(args: argparse.Namespace) -> int:
@@ -79,8 +82,9 @@ def _bench_crate(args: argparse.Namespace) -> int:
     if args.skip_scale:
         return 0
     o = params.orchestration
-    seconds, n_traj, totals = bench_scale(instances, spec, params.seed, runner=o.runner, workers=o.workers,
-                                          dask_address=o.dask_address)  # fmt: skip
+    seconds, n_traj, totals = bench_scale(
+        instances, spec, params.seed, runner=o.runner, workers=o.workers, dask_address=o.dask_address
+    )
     print(report_scale(seconds, n_traj, len(instances), totals, o.workers))
     return 0 if seconds <= TARGET_SCALE_S else 1
 
@@ -102,13 +106,21 @@ def _bench_render(args: argparse.Namespace) -> int:
     o = params.orchestration
     spec = CrateConfig.from_params(params.crate, params.rate_hz)
     trajectories, _ = generate(instances, spec, params.seed, runner=o.runner, workers=o.workers)
-    shards = make_shards(Path("."), list(range(len(trajectories))), [t.env_id for t in trajectories],
-                         [t.position for t in trajectories], xml, RenderConfig.from_params(params))  # fmt: skip
+    shards = make_shards(
+        Path("."),
+        list(range(len(trajectories))),
+        [t.env_id for t in trajectories],
+        [t.position for t in trajectories],
+        xml,
+        RenderConfig.from_params(params),
+    )
     one, frames = stage_throughput(shards, 1)
     two, _ = stage_throughput(shards, 2)
     verdict = "met" if two / one >= TARGET_SCALING else "MISSED"
-    print(f"render stage ({frames:,} frames, {len(trajectories)} trajectories): 1 worker {one:,.0f} frames/s, "
-          f"2 workers {two:,.0f} frames/s, {two / one:.2f}x (target >= {TARGET_SCALING}x: {verdict})")  # fmt: skip
+    print(
+        f"render stage ({frames:,} frames, {len(trajectories)} trajectories): 1 worker {one:,.0f} frames/s, "
+        f"2 workers {two:,.0f} frames/s, {two / one:.2f}x (target >= {TARGET_SCALING}x: {verdict})"
+    )
     starts = np.stack([trajectories[i % len(trajectories)].position[0] for i in range(100)])
     envs = {trajectories[i % len(trajectories)].env_id for i in range(100)}
     steps = closed_loop_steps(xml[min(envs)], starts, SimConfig.from_params(params.sim, params.rate_hz), res)
@@ -124,8 +136,9 @@ def _bench_policy(args: argparse.Namespace) -> int:
 
     params = config.load(args.params)
     warehouse = _scene_warehouses(params)[0]
-    base = PolicyConfig.from_params(params.policy, params.encoder.architecture, params.render.resolution,
-                                    len(params.stl.signals))  # fmt: skip
+    base = PolicyConfig.from_params(
+        params.policy, params.encoder.architecture, params.render.resolution, len(params.stl.signals)
+    )
     for spec in args.variants:
         cfg = replace(base, spec_input=spec)
         print(report(cfg, bench_policy(cfg, warehouse, args.batch_size)))
@@ -140,8 +153,10 @@ def _bench_noop(args: argparse.Namespace) -> int:
     except RuntimeError as err:
         print(err, file=sys.stderr)
         return 2
-    print(f"dvc repro on an up-to-date pipeline: {', '.join(f'{t:.2f}' for t in times)} s "
-          f"(best {min(times):.2f} s; target <= 3 s)")  # fmt: skip
+    print(
+        f"dvc repro on an up-to-date pipeline: {', '.join(f'{t:.2f}' for t in times)} s "
+        f"(best {min(times):.2f} s; target <= 3 s)"
+    )
     return 0
 
 
@@ -207,8 +222,10 @@ def _sweep(args: argparse.Namespace) -> int:
         text = subprocess.run(["dvc", "exp", "show", "--json"], check=True, capture_output=True, text=True).stdout
     rows = rows_from_experiments(json.loads(text), args.method, _committed_json)
     if not rows:
-        raise LvlaError(f"sweep: no finished experiment evaluated {args.method!r}; run `dvc exp run --queue -S …` "
-                        "and `dvc queue start`, then `dvc exp show` lists them")  # fmt: skip
+        raise LvlaError(
+            f"sweep: no finished experiment evaluated {args.method!r}; run `dvc exp run --queue -S …` "
+            "and `dvc queue start`, then `dvc exp show` lists them"
+        )
     table = sweep_markdown(rows)
     print(table, end="")
     if args.out:
@@ -229,10 +246,14 @@ def _seeds(args: argparse.Namespace) -> int:
     if missing:
         raise LvlaError(f"seeds: no {', '.join(f'{folder}/{m}.json' for m in missing)}; run `dvc repro` first")
     paired = read_json(Path(args.paired), "report")
-    text = "\n".join([f"**{args.first}**\n\n{rates_markdown(metrics, args.first)}",
-                      f"**{args.second}**\n\n{rates_markdown(metrics, args.second)}",
-                      f"**{args.second} − {args.first}, STL Sat (points)**\n\n"
-                      f"{paired_markdown(paired, args.second, args.first, list(metrics))}"])  # fmt: skip
+    text = "\n".join(
+        [
+            f"**{args.first}**\n\n{rates_markdown(metrics, args.first)}",
+            f"**{args.second}**\n\n{rates_markdown(metrics, args.second)}",
+            f"**{args.second} − {args.first}, STL Sat (points)**\n\n"
+            f"{paired_markdown(paired, args.second, args.first, list(metrics))}",
+        ]
+    )
     print(text, end="")
     if args.out:
         with atomic_path(Path(args.out)) as tmp:
@@ -242,10 +263,16 @@ def _seeds(args: argparse.Namespace) -> int:
 
 # `lvla diagnose`: the artifacts it reads besides ARTIFACT_DEFAULTS, where dvc.yaml's vars.art puts them
 # (tests/diagnose/test_cli.py checks them); a checkpoint is <models>/<method>.pt, snapshots <snapshots>/<method>/.
-DIAGNOSE_DEFAULTS = {"entries": "artifacts/curate/eval_entries.parquet", "bank": "artifacts/formulas/bank.parquet",
-                     "mjcf": "artifacts/scenes/mjcf", "frames": "artifacts/render",
-                     "demos": "artifacts/curate/demos.parquet", "models": "artifacts/models",
-                     "snapshots": "artifacts/snapshots", "eval": "artifacts/eval"}  # fmt: skip
+DIAGNOSE_DEFAULTS = {
+    "entries": "artifacts/curate/eval_entries.parquet",
+    "bank": "artifacts/formulas/bank.parquet",
+    "mjcf": "artifacts/scenes/mjcf",
+    "frames": "artifacts/render",
+    "demos": "artifacts/curate/demos.parquet",
+    "models": "artifacts/models",
+    "snapshots": "artifacts/snapshots",
+    "eval": "artifacts/eval",
+}
 SUPERVISION_PAIRS = "artifacts/curate/pairs.parquet"
 
 
@@ -258,17 +285,31 @@ def _diagnose(args: argparse.Namespace) -> int:
     params = config.load(args.params)
     if args.method not in params.train.methods:
         raise ParamsError(f"train.methods: no method {args.method!r}; known: {sorted(params.train.methods)}")
-    paths = DiagnosePaths(Path(args.envs), Path(args.tasks), Path(args.trajectories), Path(args.entries),
-                          Path(args.bank), Path(args.mjcf), Path(args.frames), Path(args.demos),
-                          rollouts_path(Path(args.eval), args.method))  # fmt: skip
+    paths = DiagnosePaths(
+        Path(args.envs),
+        Path(args.tasks),
+        Path(args.trajectories),
+        Path(args.entries),
+        Path(args.bank),
+        Path(args.mjcf),
+        Path(args.frames),
+        Path(args.demos),
+        rollouts_path(Path(args.eval), args.method),
+    )
     out = Path(args.out) if args.out else None
     if args.what == "policy":
         parts = tuple(p.strip() for p in args.parts.split(",") if p.strip())
         if not set(parts) <= set(PARTS):
             raise ParamsError(f"--parts: unknown {sorted(set(parts) - set(PARTS))}; choose from {', '.join(PARTS)}")
         checkpoint = Path(args.checkpoint) if args.checkpoint else Path(args.models) / f"{args.method}.pt"
-        options = Options(parts, parse_variants(args.variants), args.n_entries, args.openloop_frames or None,
-                          args.per_task, args.split)  # fmt: skip
+        options = Options(
+            parts,
+            parse_variants(args.variants),
+            args.n_entries,
+            args.openloop_frames or None,
+            args.per_task,
+            args.split,
+        )
         diagnose_policy(args.method, checkpoint, paths, params, options, out)
         return 0
     from lvla.errors import ArtifactError
@@ -278,15 +319,23 @@ def _diagnose(args: argparse.Namespace) -> int:
     folder = Path(args.snapshots) / args.method
     snapshots = snapshot_paths(folder)
     if not snapshots:
-        raise ArtifactError(f"no snapshots in {folder}: stage 'train@{args.method}' writes them; run "
-                            f"`dvc repro train@{args.method}`")  # fmt: skip
+        raise ArtifactError(
+            f"no snapshots in {folder}: stage 'train@{args.method}' writes them; run `dvc repro train@{args.method}`"
+        )
     t = params.tracking
-    logged = {"method": args.method, "entries": args.n_entries or "all", "split": args.split or "all",
-              "seed": params.seed, "rate_hz": params.rate_hz,
-              "eval": params.eval.model_dump(mode="json"), "sim": params.sim.model_dump(mode="json"),
-              "monitor": {"episode_steps": params.monitor.episode_steps}}  # fmt: skip
-    with stage_tracker(f"diagnose_curve@{args.method}", logged, uri=t.uri, experiment=t.experiment,
-                       enabled=t.enabled) as tracker:  # fmt: skip
+    logged = {
+        "method": args.method,
+        "entries": args.n_entries or "all",
+        "split": args.split or "all",
+        "seed": params.seed,
+        "rate_hz": params.rate_hz,
+        "eval": params.eval.model_dump(mode="json"),
+        "sim": params.sim.model_dump(mode="json"),
+        "monitor": {"episode_steps": params.monitor.episode_steps},
+    }
+    with stage_tracker(
+        f"diagnose_curve@{args.method}", logged, uri=t.uri, experiment=t.experiment, enabled=t.enabled
+    ) as tracker:
         diagnose_curve(args.method, snapshots, paths, params, tracker, args.n_entries, out, split=args.split)
     return 0
 
@@ -342,10 +391,20 @@ def _add_diagnose(sub: argparse._SubParsersAction) -> None:
     crate.add_argument("--params", default="params.yaml")
     crate.add_argument("--envs", default=ARTIFACT_DEFAULTS["envs"], help=f"(default: {ARTIFACT_DEFAULTS['envs']})")
     crate.add_argument("--tasks", default=ARTIFACT_DEFAULTS["tasks"], help=f"(default: {ARTIFACT_DEFAULTS['tasks']})")
-    crate.add_argument("--instances", type=int, default=None, metavar="N", help="the first N (warehouse, task) "
-                       "instances (default: all, as the crate stage)")  # fmt: skip
-    crate.add_argument("--compare", nargs=2, metavar=("A", "B"), help="instead: compare two crate outputs "
-                       "(trajectories.parquet files of the same params, e.g. from two machines)")  # fmt: skip
+    crate.add_argument(
+        "--instances",
+        type=int,
+        default=None,
+        metavar="N",
+        help="the first N (warehouse, task) instances (default: all, as the crate stage)",
+    )
+    crate.add_argument(
+        "--compare",
+        nargs=2,
+        metavar=("A", "B"),
+        help="instead: compare two crate outputs "
+        "(trajectories.parquet files of the same params, e.g. from two machines)",
+    )
     crate.set_defaults(func=_diagnose_crate)
 
 
@@ -389,8 +448,15 @@ def _supervision(args: argparse.Namespace) -> int:
     positions = _positions_by_id(Path(args.trajectories))
     pairs = read_table(Path(args.pairs), PAIRS_SCHEMA, "curate").select(["pos_traj_id", "neg_traj_id"]).to_pylist()
     d_plus = read_table(Path(args.demos), DEMOS_SCHEMA, "curate").to_pylist()
-    result = supervision([(r["pos_traj_id"], r["neg_traj_id"]) for r in pairs], d_plus, positions,
-                         params.render.stride, policy.cfg.chunk, normalizer, params.seed)  # fmt: skip
+    result = supervision(
+        [(r["pos_traj_id"], r["neg_traj_id"]) for r in pairs],
+        d_plus,
+        positions,
+        params.render.stride,
+        policy.cfg.chunk,
+        normalizer,
+        params.seed,
+    )
     print("\n".join(supervision_lines(result)))
     if args.out:
         write_json(result, Path(args.out) / "supervision.json")

@@ -12,8 +12,17 @@ from tests.sim.scenes import one_box
 
 
 def test_policy_bench_reports_every_number():
-    cfg = policy_config(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
-                        inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
+    cfg = policy_config(
+        resolution=32,
+        width=16,
+        expert_width=16,
+        layers=1,
+        heads=2,
+        head_dim=8,
+        chunk=4,
+        inference_steps=2,
+        encoder=encoder_config(width=8, layers=1, out_dim=8),
+    )
     result = bench_policy(cfg, one_box(), batch_size=2, steps=1, compile_backend="eager")  # no C++ build in tests
     assert result["parameters"] > 0 and result["train_samples_per_s_fp32"] > 0 < result["train_samples_per_s_bf16"]
     assert result["train_samples_per_s_cached_vision"] > 0 < result["train_samples_per_s_compiled"]
@@ -25,8 +34,17 @@ def test_policy_bench_reports_every_number():
 
 
 def test_the_cached_vision_timing_leaves_the_stem_in_place():
-    cfg = policy_config(resolution=32, width=16, expert_width=16, layers=1, heads=2, head_dim=8, chunk=4,
-                        inference_steps=2, encoder=encoder_config(width=8, layers=1, out_dim=8))  # fmt: skip
+    cfg = policy_config(
+        resolution=32,
+        width=16,
+        expert_width=16,
+        layers=1,
+        heads=2,
+        head_dim=8,
+        chunk=4,
+        inference_steps=2,
+        encoder=encoder_config(width=8, layers=1, out_dim=8),
+    )
     policy = Policy(cfg)
     stem = policy.vision
     before = [p.detach().clone() for p in stem.parameters()]

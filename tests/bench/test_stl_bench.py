@@ -21,8 +21,9 @@ def test_synthetic_trajectories_stay_in_the_workspace():
 
 
 def test_bench_compares_identical_values():
-    result = run_stl_bench(TEXTS, ("x", "y", "z"), RANGES, n_formulas=2, n_trajectories=5, steps=120,
-                           scale_trajectories=20)  # fmt: skip
+    result = run_stl_bench(
+        TEXTS, ("x", "y", "z"), RANGES, n_formulas=2, n_trajectories=5, steps=120, scale_trajectories=20
+    )
     assert result.identical and result.max_abs_diff == 0.0 and result.n_pairs == 10
     assert result.rtamt_per_s > 0 and result.vectorized_per_s > 0
     text = report(result, 2, 5, 120)
@@ -31,8 +32,9 @@ def test_bench_compares_identical_values():
 
 def test_cli_bench_runs(capsys, monkeypatch, tmp_path):
     params = tmp_path / "params.yaml"
-    params.write_text(params_with({"formulas": {"per_structure": {"train": 1, "unseen_parameter": 1,
-                                                                  "unseen_structure": 1}}}))  # fmt: skip
+    params.write_text(
+        params_with({"formulas": {"per_structure": {"train": 1, "unseen_parameter": 1, "unseen_structure": 1}}})
+    )
     code = main(["bench", "stl", "--params", str(params), "--formulas", "3", "--trajectories", "4", "--scale", "10"])
     out = capsys.readouterr().out
     assert "rtamt 0.4.10 offline" in out and "values identical     : yes" in out

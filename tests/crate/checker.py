@@ -41,8 +41,9 @@ def dense(ctrl: np.ndarray, durations: np.ndarray, order: int) -> tuple[np.ndarr
     return np.concatenate(times), np.concatenate(values)
 
 
-def problems(traj: Trajectory, instance: Instance, clearance: float, v_max: float, a_max: float,
-             t_max: float) -> list[str]:  # fmt: skip
+def problems(
+    traj: Trajectory, instance: Instance, clearance: float, v_max: float, a_max: float, t_max: float
+) -> list[str]:
     """Every violated condition of the CRATE Problem (empty when admissible)."""
     ctrl, durations = traj.control_points, traj.durations
     found = []

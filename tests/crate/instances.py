@@ -32,9 +32,11 @@ def two_walls() -> Instance:
 def walled_in_target() -> Instance:
     """The target sits inside a closed box of obstacles: no route exists."""
     cage = [
-        [[4.0, 4.0, 0.0], [6.0, 4.3, 3.2]], [[4.0, 5.7, 0.0], [6.0, 6.0, 3.2]],
-        [[4.0, 4.0, 0.0], [4.3, 6.0, 3.2]], [[5.7, 4.0, 0.0], [6.0, 6.0, 3.2]],
-    ]  # fmt: skip
+        [[4.0, 4.0, 0.0], [6.0, 4.3, 3.2]],
+        [[4.0, 5.7, 0.0], [6.0, 6.0, 3.2]],
+        [[4.0, 4.0, 0.0], [4.3, 6.0, 3.2]],
+        [[5.7, 4.0, 0.0], [6.0, 6.0, 3.2]],
+    ]
     target = np.array([[4.8, 4.8, 1.0], [5.2, 5.2, 1.4]])
     return Instance(0, 0, WORKSPACE, np.array(cage), START, target[None])
 

@@ -25,8 +25,15 @@ def test_snap_closed_form_equals_integral_of_squared_fourth_derivative(d, durati
 
 def test_gram_by_quadrature():
     for n in (1, 2, 3):
-        numeric = np.array([[quad(lambda u, i=i, j=j, n=n: bernstein(n, [u])[0, i] * bernstein(n, [u])[0, j], 0, 1)[0]
-                             for j in range(n + 1)] for i in range(n + 1)])  # fmt: skip
+        numeric = np.array(
+            [
+                [
+                    quad(lambda u, i=i, j=j, n=n: bernstein(n, [u])[0, i] * bernstein(n, [u])[0, j], 0, 1)[0]
+                    for j in range(n + 1)
+                ]
+                for i in range(n + 1)
+            ]
+        )
         np.testing.assert_allclose(bernstein_gram(n), numeric, atol=1e-12)
     np.testing.assert_allclose(bernstein_gram(1), [[1 / 3, 1 / 6], [1 / 6, 1 / 3]])
 

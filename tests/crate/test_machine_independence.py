@@ -33,8 +33,14 @@ def test_demonstrations_agree_across_blas_kernels(tmp_path):
     for kernel in KERNELS:
         out = tmp_path / f"{kernel}.npy"
         env = os.environ | {"OPENBLAS_CORETYPE": kernel, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-        run = subprocess.run([sys.executable, "-m", "tests.crate.plan_one_warehouse", str(out), str(N_TASKS)],
-                             cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)  # fmt: skip
+        run = subprocess.run(
+            [sys.executable, "-m", "tests.crate.plan_one_warehouse", str(out), str(N_TASKS)],
+            cwd=ROOT,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
         assert run.returncode == 0, run.stderr[-2000:]
         kernels.append(run.stdout)
         outputs.append(np.load(out))

@@ -19,8 +19,11 @@ def _qp():
     corridor = _corridors(instance, SMALL, Counter())[0]
     inner = np.stack([inner_box(t) for t in instance.targets])
     durations = allocate(corridor.lengths, corridor.leg_ends, 10.0, 10.0, 30.0)
-    return instance, corridor, CorridorQP(corridor.boxes, dict(zip(corridor.leg_ends, inner, strict=True)), durations,
-                                          qp_config())  # fmt: skip
+    return (
+        instance,
+        corridor,
+        CorridorQP(corridor.boxes, dict(zip(corridor.leg_ends, inner, strict=True)), durations, qp_config()),
+    )
 
 
 def test_constant_trajectory_satisfies_every_equality():

@@ -31,16 +31,26 @@ def data():
     for w in warehouses:
         for task in make_tasks(w, np.random.default_rng(10 + w.env_id)):
             trajectories += plan_instance(instance_for(w, task), replace(SMALL, max_trajectories=8), seed=3)[0]
-    rollouts = pd.DataFrame({"traj_id": range(len(trajectories)), "env_id": [t.env_id for t in trajectories],
-                             "task_id": [t.task_id for t in trajectories],
-                             "n_samples": [len(t.position) for t in trajectories]})  # fmt: skip
+    rollouts = pd.DataFrame(
+        {
+            "traj_id": range(len(trajectories)),
+            "env_id": [t.env_id for t in trajectories],
+            "task_id": [t.task_id for t in trajectories],
+            "n_samples": [len(t.position) for t in trajectories],
+        }
+    )
     first = np.stack([t.position[0] for t in trajectories])
     rollouts = rollouts.assign(sx=first[:, 0], sy=first[:, 1], sz=first[:, 2])
     ranges = SamplerRanges(("x", "y", "z"), {"x": (0.5, 9.5), "y": (0.5, 7.5), "z": (0.2, 3.0)}, 150, 5, 2)
     bank = build_bank(BankConfig(BankCounts(4, 2, 6), 3, ranges, 50), seed=0)
     rho = robustness_matrix(episode_signals([t.position for t in trajectories], 301), bank.text.tolist(), "xyz")
-    robustness = pd.DataFrame({"traj_id": np.repeat(rollouts.traj_id, len(bank)),
-                               "formula_id": np.tile(bank.formula_id, len(rollouts)), "rho": rho.ravel()})  # fmt: skip
+    robustness = pd.DataFrame(
+        {
+            "traj_id": np.repeat(rollouts.traj_id, len(bank)),
+            "formula_id": np.tile(bank.formula_id, len(rollouts)),
+            "rho": rho.ravel(),
+        }
+    )
     regions = {w.env_id: w.start_box for w in warehouses}
     return rollouts, regions, robustness, bank
 
@@ -106,7 +116,8 @@ def test_raising_a_split_count_appends_entries_and_keeps_the_others(data):
         old, new = (e[e.split == split].reset_index(drop=True) for e in (a, b))
         assert len(new) == len(old) + (split == "seen")
         kept = new.iloc[: len(old)]
-        pd.testing.assert_frame_equal(kept[["env_id", "task_id", "formula_id", "seed"]],
-                                      old[["env_id", "task_id", "formula_id", "seed"]])  # fmt: skip
+        pd.testing.assert_frame_equal(
+            kept[["env_id", "task_id", "formula_id", "seed"]], old[["env_id", "task_id", "formula_id", "seed"]]
+        )
         for x, y in zip(kept.initial_states, old.initial_states, strict=True):
             np.testing.assert_array_equal(x, y)

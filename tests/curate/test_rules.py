@@ -14,8 +14,12 @@ from tests.defaults import pair_rule, selection_rule
 #   formula 1: ρ = [0.5, 0.6, 0.7, 0.8, -0.3]    -> satisfied fraction 0.8, within [0.1, 0.9]: kept
 #   formula 2: ρ = [0.5, 0.6, 0.7, 0.8, 0.9]     -> no violator: dropped
 #   formula 3: ρ = [0.05, -0.05, 0.0, 0.2, -0.3] -> ambiguous fraction 0.6 > 0.5: dropped
-RHO = {0: [0.5, 0.3, -0.4, -0.2, 0.05], 1: [0.5, 0.6, 0.7, 0.8, -0.3], 2: [0.5, 0.6, 0.7, 0.8, 0.9],
-       3: [0.05, -0.05, 0.0, 0.2, -0.3]}  # fmt: skip
+RHO = {
+    0: [0.5, 0.3, -0.4, -0.2, 0.05],
+    1: [0.5, 0.6, 0.7, 0.8, -0.3],
+    2: [0.5, 0.6, 0.7, 0.8, 0.9],
+    3: [0.05, -0.05, 0.0, 0.2, -0.3],
+}
 STARTS = pd.DataFrame({"traj_id": range(5), "sx": [0.0, 0.1, 0.05, 0.5, 0.0], "sy": 0.0, "sz": 0.0})
 RULE = selection_rule(eps_sat=0.1, eps_viol=0.1, sat_fraction=(0.1, 0.9), max_ambiguous_fraction=0.5)
 

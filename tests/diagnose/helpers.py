@@ -70,9 +70,18 @@ def frame_set(seed: int = 0, hover_step: int = 35) -> tuple[Demonstrations, dict
             p = positions[traj][min(step, 29)]
             states.append(np.concatenate([p, [0.0], np.zeros(3) if step >= 29 else [0.5, 0.0, -0.03]]))
     ego = np.stack(images)
-    demos = Demonstrations(positions, {t: s.task(m.env_id, m.task_id).instruction for t, m in meta.items()},
-                           {t: s.warehouses[m.env_id] for t, m in meta.items()}, index, ego, ego[:, ::-1].copy(),
-                           np.stack(states), {}, CFG.chunk, 40)  # fmt: skip
+    demos = Demonstrations(
+        positions,
+        {t: s.task(m.env_id, m.task_id).instruction for t, m in meta.items()},
+        {t: s.warehouses[m.env_id] for t, m in meta.items()},
+        index,
+        ego,
+        ego[:, ::-1].copy(),
+        np.stack(states),
+        {},
+        CFG.chunk,
+        40,
+    )
     return demos, meta
 
 

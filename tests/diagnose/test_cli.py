@@ -38,9 +38,14 @@ from tests.diagnose.helpers import CFG, straight
 from tests.sim.scenes import one_box
 from tests.train.toy import NORM
 
-OVERLAY = {"render": {"resolution": 16}, "eval": {"actions_per_query": 5}, "monitor": {"episode_steps": 31},
-           "formulas": {"max_horizon": 20}, "crate": {"t_max": 3.0, "duration_range": [1.0, 3.0]},
-           "tracking": {"enabled": False}}  # fmt: skip
+OVERLAY = {
+    "render": {"resolution": 16},
+    "eval": {"actions_per_query": 5},
+    "monitor": {"episode_steps": 31},
+    "formulas": {"max_horizon": 20},
+    "crate": {"t_max": 3.0, "duration_range": [1.0, 3.0]},
+    "tracking": {"enabled": False},
+}
 
 
 def test_diagnose_defaults_are_where_dvc_yaml_puts_them():
@@ -53,8 +58,21 @@ def test_diagnose_defaults_are_where_dvc_yaml_puts_them():
 def _trajectory(position: np.ndarray) -> Trajectory:
     n = len(position)
     zeros = np.zeros((n, 3))
-    return Trajectory(0, 0, 0, 0, 0, 0, np.array([(n - 1) / 10]), np.zeros((1, 6, 3)), np.array([(n - 1) / 10]),
-                      np.arange(n) / 10, position, zeros, zeros)  # fmt: skip
+    return Trajectory(
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        np.array([(n - 1) / 10]),
+        np.zeros((1, 6, 3)),
+        np.array([(n - 1) / 10]),
+        np.arange(n) / 10,
+        position,
+        zeros,
+        zeros,
+    )
 
 
 def _artifacts(tmp: Path) -> dict[str, Path]:
@@ -63,8 +81,9 @@ def _artifacts(tmp: Path) -> dict[str, Path]:
     art = {name: tmp / path for name, path in {**ARTIFACT_DEFAULTS, **DIAGNOSE_DEFAULTS}.items()}
     w = one_box()
     write_parquet(envs_table([w]), art["envs"], ENVS_SCHEMA)
-    write_parquet(tasks_table([Task(0, 0, "reach", (1,), "fly to the front of the red crate")]), art["tasks"],
-                  TASKS_SCHEMA)  # fmt: skip
+    write_parquet(
+        tasks_table([Task(0, 0, "reach", (1,), "fly to the front of the red crate")]), art["tasks"], TASKS_SCHEMA
+    )
     mjcf_path(art["mjcf"], 0).parent.mkdir(parents=True)
     mjcf_path(art["mjcf"], 0).write_text(complete_mjcf(w))
     demos = [straight((1.0, 4.0, 1.4), (2.4, 4.0, 1.25), 20), straight((1.0, 3.9, 1.4), (2.4, 3.9, 1.3), 25)]
@@ -82,12 +101,25 @@ def _artifacts(tmp: Path) -> dict[str, Path]:
                 )
     frames = frames_table(rows["ids"], rows["steps"], rows["cameras"], rows["images"], rows["states"], 16)
     write_parquet(frames, shard_path(art["frames"], 0), frames_schema(16))
-    bank = {"formula_id": [0, 1], "text": ["always[0:20](z >= 0.5)", "eventually[0:20](x >= 2.0)"],
-            "structure_id": [0, 1], "template": ["G", "F"], "split": ["train"] * 2, "horizon": [20, 20],
-            "n_nodes": [3, 3]}  # fmt: skip
+    bank = {
+        "formula_id": [0, 1],
+        "text": ["always[0:20](z >= 0.5)", "eventually[0:20](x >= 2.0)"],
+        "structure_id": [0, 1],
+        "template": ["G", "F"],
+        "split": ["train"] * 2,
+        "horizon": [20, 20],
+        "n_nodes": [3, 3],
+    }
     write_parquet(pa.table(bank), art["bank"], BANK_SCHEMA)
-    entry = {"entry_id": [3], "split": ["seen"], "env_id": [0], "task_id": [0], "formula_id": [0], "seed": [5],
-             "initial_states": [[[1.0, 4.0, 1.4], [1.0, 4.1, 1.4]]]}  # fmt: skip
+    entry = {
+        "entry_id": [3],
+        "split": ["seen"],
+        "env_id": [0],
+        "task_id": [0],
+        "formula_id": [0],
+        "seed": [5],
+        "initial_states": [[[1.0, 4.0, 1.4], [1.0, 4.1, 1.4]]],
+    }
     write_parquet(pa.table(entry), art["entries"], ENTRIES_SCHEMA)
     demo_rows = {"traj_id": [0, 0, 1], "formula_id": [1, 0, 1], "group_id": [0, 0, 0], "window_starts": [[0]] * 3}
     write_parquet(pa.table(demo_rows), art["demos"], DEMOS_SCHEMA)
@@ -101,8 +133,15 @@ def _artifacts(tmp: Path) -> dict[str, Path]:
     entries = read_entries(art["entries"], read_scenes(art["envs"], art["tasks"]), art["bank"])
     with torch.no_grad():
         torch.set_num_threads(1)
-        records = rollout_warehouse(policy.eval(), Processor(CFG, NORM, params.stl.signals), complete_mjcf(w), w,
-                                    entries[0], EvalConfig.from_params(params), tuple(params.stl.signals))  # fmt: skip
+        records = rollout_warehouse(
+            policy.eval(),
+            Processor(CFG, NORM, params.stl.signals),
+            complete_mjcf(w),
+            w,
+            entries[0],
+            EvalConfig.from_params(params),
+            tuple(params.stl.signals),
+        )
     write_parquet(rollouts_table(records), rollouts_path(art["eval"], "base"), ROLLOUTS_SCHEMA)
     (tmp / "params.yaml").write_text(params_with(OVERLAY))
     return art
@@ -110,15 +149,32 @@ def _artifacts(tmp: Path) -> dict[str, Path]:
 
 def _args(art: dict[str, Path], tmp: Path) -> list[str]:
     flags = {name: "entries-file" if name == "entries" else name for name in art}
-    return [*(x for name, path in art.items() for x in (f"--{flags[name]}", str(path))), "--params",
-            str(tmp / "params.yaml")]  # fmt: skip
+    return [
+        *(x for name, path in art.items() for x in (f"--{flags[name]}", str(path))),
+        "--params",
+        str(tmp / "params.yaml"),
+    ]
 
 
 def test_diagnose_supervision_measures_the_curated_data(tmp_path, capsys):
     art = _artifacts(tmp_path)
     pairs = tmp_path / SUPERVISION_PAIRS
-    write_parquet(pa.table({"pair_id": [0], "pos_traj_id": [0], "neg_traj_id": [1], "formula_id": [0], "group_id": [0],
-                            "env_id": [0], "task_id": [0], "start_distance": [0.1]}), pairs, PAIRS_SCHEMA)  # fmt: skip
+    write_parquet(
+        pa.table(
+            {
+                "pair_id": [0],
+                "pos_traj_id": [0],
+                "neg_traj_id": [1],
+                "formula_id": [0],
+                "group_id": [0],
+                "env_id": [0],
+                "task_id": [0],
+                "start_distance": [0.1],
+            }
+        ),
+        pairs,
+        PAIRS_SCHEMA,
+    )
     paths = {
         "trajectories": art["trajectories"],
         "demos": art["demos"],
@@ -139,14 +195,35 @@ def test_diagnose_supervision_measures_the_curated_data(tmp_path, capsys):
 def test_diagnose_policy_and_curve_end_to_end(tmp_path, capsys):
     art = _artifacts(tmp_path)
     out = tmp_path / "out"
-    assert main(["diagnose", "policy", "base", *_args(art, tmp_path), "--out", str(out), "--openloop-frames", "0",
-                 "--variants", "apq=2,sigma_w=0", "--per-task", "2"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "diagnose",
+                "policy",
+                "base",
+                *_args(art, tmp_path),
+                "--out",
+                str(out),
+                "--openloop-frames",
+                "0",
+                "--variants",
+                "apq=2,sigma_w=0",
+                "--per-task",
+                "2",
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     for part in ("harness", "openloop", "probe", "closedloop", "variants"):
         assert f"== {part}" in printed and (out / f"{part}.json").is_file()
     closed = json.loads((out / "closedloop.json").read_text())
-    assert closed["eval_match"] == {"rollouts": 2, "max_abs_trajectory_difference_m": 0.0, "outcomes_differing": 0,
-                                    "batches_as_eval": True}  # fmt: skip
+    assert closed["eval_match"] == {
+        "rollouts": 2,
+        "max_abs_trajectory_difference_m": 0.0,
+        "outcomes_differing": 0,
+        "batches_as_eval": True,
+    }
     assert (
         closed["summary"]["reach"]["rollouts"] == 2 and len(json.loads((out / "closedloop_rows.json").read_text())) == 2
     )
@@ -156,7 +233,12 @@ def test_diagnose_policy_and_curve_end_to_end(tmp_path, capsys):
     assert [openloop[p]["frames"] for p in ("tau0", "flight", "hover")] == [2, 2, 2]
     assert set(json.loads((out / "variants.json").read_text())) == {"apq=2", "sigma_w=0"}
     assert set(json.loads((out / "summary.json").read_text())["timings_s"]) == {
-        "harness", "openloop", "probe", "closedloop", "variants"}  # fmt: skip
+        "harness",
+        "openloop",
+        "probe",
+        "closedloop",
+        "variants",
+    }
 
     assert main(["diagnose", "curve", "base", *_args(art, tmp_path), "--out", str(out)]) == 0
     curve = json.loads((out / "curve.json").read_text())
@@ -183,8 +265,10 @@ def test_the_curve_is_one_mlflow_run_with_a_metric_per_snapshot_step(tmp_path, m
 
 def test_a_spec_conditioned_policy_is_shown_each_demonstrations_first_d_plus_formula(tmp_path, capsys):
     art = _artifacts(tmp_path)
-    assert formulas_by_trajectory(art["demos"], art["bank"]) == {0: "always[0:20](z >= 0.5)",
-                                                                1: "eventually[0:20](x >= 2.0)"}  # fmt: skip
+    assert formulas_by_trajectory(art["demos"], art["bank"]) == {
+        0: "always[0:20](z >= 0.5)",
+        1: "eventually[0:20](x >= 2.0)",
+    }
     assert main(["diagnose", "policy", "stl_sft", *_args(art, tmp_path), "--parts", "openloop,probe"]) == 0
     printed = capsys.readouterr().out
     assert "6 frames of 2 demonstrations" in printed and "swap_images: mean" in printed

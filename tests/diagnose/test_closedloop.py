@@ -25,8 +25,16 @@ from tests.train.toy import NORM
 def _entry(entry_id: int, n: int, task_id: int = 0) -> Entry:
     starts = np.array([[1.0, 4.0 + 0.05 * i, 1.4] for i in range(n)])
     targets = GOAL[None] if task_id == 0 else np.stack([GOAL, PAD])
-    return Entry(entry_id, "seen", task_id, "always[0:20](z >= 0.5)", "fly to the front of the red crate", targets,
-                 starts, tuple(100 * entry_id + i for i in range(n)))  # fmt: skip
+    return Entry(
+        entry_id,
+        "seen",
+        task_id,
+        "always[0:20](z >= 0.5)",
+        "fly to the front of the red crate",
+        targets,
+        starts,
+        tuple(100 * entry_id + i for i in range(n)),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -73,25 +81,39 @@ def test_variants_change_one_thing(policy):
         Variant("apq=99", actions_per_query=99).settings(cfg.eval, CFG.chunk)
 
 
-def _record(family: str, task_id: int, trajectory: np.ndarray, targets: np.ndarray, hit: int = -1,
-            rho: float = 0.5) -> dict:  # fmt: skip
+def _record(
+    family: str, task_id: int, trajectory: np.ndarray, targets: np.ndarray, hit: int = -1, rho: float = 0.5
+) -> dict:
     n = len(trajectory) - 1
     flags = np.zeros(n, dtype=bool)
     touched = [()] * n
     if hit >= 0:
         flags[hit:] = True
         touched = [() if i < hit else ("obstacle",) for i in range(n)]
-    return {"env_id": 0, "entry_id": task_id, "start": 0, "split": "seen", "task_id": task_id, "family": family,
-            "targets": targets, "trajectory": trajectory, "commands": trajectory, "collisions": flags,
-            "touched": touched, "rho": rho}  # fmt: skip
+    return {
+        "env_id": 0,
+        "entry_id": task_id,
+        "start": 0,
+        "split": "seen",
+        "task_id": task_id,
+        "family": family,
+        "targets": targets,
+        "trajectory": trajectory,
+        "commands": trajectory,
+        "collisions": flags,
+        "touched": touched,
+        "rho": rho,
+    }
 
 
 def test_outcomes_per_rollout_and_by_family():
     path = straight((1.0, 4.0, 1.4), (2.4, 4.0, 1.25), 21)  # x = 1 + 0.07 i: in the goal (x >= 2.2) from sample 18
     away = straight((1.0, 4.0, 1.4), (1.0, 2.0, 1.4), 21)
-    rows = [analyse(_record("reach", 0, path, GOAL[None]), 11, 10.0),
-            analyse(_record("reach", 0, away, GOAL[None], hit=4, rho=-0.1), 11, 10.0),
-            analyse(_record("reach_two", 1, path, np.stack([GOAL, PAD])), 11, 10.0)]  # fmt: skip
+    rows = [
+        analyse(_record("reach", 0, path, GOAL[None]), 11, 10.0),
+        analyse(_record("reach", 0, away, GOAL[None], hit=4, rho=-0.1), 11, 10.0),
+        analyse(_record("reach_two", 1, path, np.stack([GOAL, PAD])), 11, 10.0),
+    ]
     assert rows[0]["nl_task"] and rows[0]["visit_steps"] == [18] and rows[0]["first_target_min_step"] == 18
     assert rows[0]["first_target_min_dist"] == 0.0 and not rows[0]["collision"]
     assert rows[1]["first_collision"] == 4 and rows[1]["first_hit"] == ["obstacle"]

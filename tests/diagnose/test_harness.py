@@ -60,4 +60,9 @@ def test_tracing_simulator_is_the_batch_simulator_and_names_what_was_hit():
     assert sim.touched[0][-1] == ("obstacle",) and ("floor",) in sim.touched[1]
     assert [bool(t) for t in sim.touched[0]] == sim.collisions[0]
     assert [geom_kind(n) for n in ("floor", "wall_ceiling", "wall_east", "obstacle_3", "drone")] == [
-        "floor", "ceiling", "wall", "obstacle", "other"]  # fmt: skip
+        "floor",
+        "ceiling",
+        "wall",
+        "obstacle",
+        "other",
+    ]

@@ -63,28 +63,42 @@ def test_the_formula_probe_moves_an_stl_aware_chunk_and_needs_two_formulas():
     assert out["swap_formula"]["frames"] == len(keys) and out["swap_formula"]["delta_k5_m"]["min"] > 0
     # each frame is given the other formula: the probe equals sampling with the formulas exchanged by hand
     other = ["eventually[0:20](x <= 3.0)" if f.startswith("always") else "always[0:10](z >= 0.5)" for f in formulas]
-    by_hand = np.linalg.norm(sample_chunks(policy, processor, demos, keys, other, 0)
-                             - sample_chunks(policy, processor, demos, keys, formulas, 0), axis=-1)[:, -1]  # fmt: skip
+    by_hand = np.linalg.norm(
+        sample_chunks(policy, processor, demos, keys, other, 0)
+        - sample_chunks(policy, processor, demos, keys, formulas, 0),
+        axis=-1,
+    )[:, -1]
     assert out["swap_formula"]["delta_k5_m"]["mean"] == pytest.approx(float(by_hand.mean()), abs=1e-4)
     one = probe(policy, processor, demos, meta, scenes(), keys, [formulas[0]] * len(keys), seed=0)
     assert one["swap_formula"] == {"applicable": False}
     assert probe(Blind(), Processor(CFG, NORM), demos, meta, scenes(), keys, None, seed=0)["swap_formula"] == {
-        "applicable": False}  # fmt: skip
+        "applicable": False
+    }
 
 
 def test_the_curve_logs_every_snapshot_at_its_step():
-    summaries = {100: {"all": {"nl_task": 10.0, "collision": 50.0, "first_target_min_dist_m": {"median": 0.5}}},
-                 200: {"all": {"nl_task": 20.0, "collision": None, "first_target_min_dist_m": {"n": 0}},
-                       "reach": {"nl_task": 30.0}}}  # fmt: skip
+    summaries = {
+        100: {"all": {"nl_task": 10.0, "collision": 50.0, "first_target_min_dist_m": {"median": 0.5}}},
+        200: {
+            "all": {"nl_task": 20.0, "collision": None, "first_target_min_dist_m": {"n": 0}},
+            "reach": {"nl_task": 30.0},
+        },
+    }
     loaded = {Path("s/step_0000100.pt"): {"step": 100}, Path("s/step_0000200.pt"): {}}
     tracker, shown = NullTracker(), []
     steps = iter(summaries)
-    rows = curve(list(loaded), lambda p: (None, None, loaded[p]), lambda policy, processor: summaries[next(steps)],
-                 tracker, lambda step, s: shown.append(step))  # fmt: skip
+    rows = curve(
+        list(loaded),
+        lambda p: (None, None, loaded[p]),
+        lambda policy, processor: summaries[next(steps)],
+        tracker,
+        lambda step, s: shown.append(step),
+    )
     assert list(rows) == shown == [100, 200]
-    assert tracker.metrics == [(100, {"all/nl_task": 10.0, "all/collision": 50.0,
-                                      "all/first_target_min_dist_m_median": 0.5}),
-                               (200, {"all/nl_task": 20.0, "reach/nl_task": 30.0})]  # fmt: skip
+    assert tracker.metrics == [
+        (100, {"all/nl_task": 10.0, "all/collision": 50.0, "all/first_target_min_dist_m_median": 0.5}),
+        (200, {"all/nl_task": 20.0, "reach/nl_task": 30.0}),
+    ]
     assert snapshot_step(Path("x/step_0001234.pt"), {}) == 1234
     with pytest.raises(ValueError):
         snapshot_step(Path("x/final.pt"), {})
@@ -92,7 +106,8 @@ def test_the_curve_logs_every_snapshot_at_its_step():
 
 
 def test_a_disabled_tracking_section_gives_the_null_tracker():
-    with stage_tracker("diagnose_curve@base", {"method": "base"}, uri="sqlite:///nowhere/x.db", experiment="lvla",
-                       enabled=False) as tracker:  # fmt: skip
+    with stage_tracker(
+        "diagnose_curve@base", {"method": "base"}, uri="sqlite:///nowhere/x.db", experiment="lvla", enabled=False
+    ) as tracker:
         curve([], lambda p: None, lambda *a: {}, tracker)
     assert isinstance(tracker, NullTracker) and tracker.tags["lvla.stage"] == "diagnose_curve@base"

@@ -65,8 +65,10 @@ def test_shuffling_keeps_each_contexts_labels():
 
 def test_supervision_counts_every_window_and_d_plus_sample():
     positions = {1: np.linspace([0.0, 0, 0], [3.0, 0, 0], 31), 2: np.linspace([0.0, 0, 0], [0.0, 3, 0], 31)}
-    d_plus = [{"traj_id": 1, "formula_id": 5, "group_id": 0, "window_starts": [0, 10]},
-              {"traj_id": 2, "formula_id": 6, "group_id": 0, "window_starts": [0]}]  # fmt: skip
+    d_plus = [
+        {"traj_id": 1, "formula_id": 5, "group_id": 0, "window_starts": [0, 10]},
+        {"traj_id": 2, "formula_id": 6, "group_id": 0, "window_starts": [0]},
+    ]
     out = supervision([(1, 2)], d_plus, positions, stride=10, chunk=2, normalizer=NORM, seed=0)
     assert out["windows"] == 4 and out["d_plus"]["samples"] == 3 and out["d_plus"]["contexts"] == 1
     assert out["d_plus"]["formula_r2"] == pytest.approx(1.0)  # one rollout per formula: R² is 1 (hence the baseline)
@@ -94,8 +96,13 @@ def test_formula_coverage_counts_groups_formulas_and_combinations():
     # φ5 labels groups 0 and 1 (twice in group 0), φ6 group 0 only: 2 groups, 2 formulas, 3 combinations.
     rows = [(1, 5, 0), (2, 5, 0), (3, 5, 1), (1, 6, 0)]
     d_plus = [{"traj_id": t, "formula_id": f, "group_id": g} for t, f, g in rows]
-    assert formula_coverage(d_plus) == {"groups": 2, "formulas": 2, "combinations": 3,
-                                        "groups_per_formula_median": 1.5, "groups_per_formula_max": 2}  # fmt: skip
+    assert formula_coverage(d_plus) == {
+        "groups": 2,
+        "formulas": 2,
+        "combinations": 3,
+        "groups_per_formula_median": 1.5,
+        "groups_per_formula_max": 2,
+    }
 
 
 def test_reversed_fraction_counts_pairs_whose_reverse_is_preferred_elsewhere():

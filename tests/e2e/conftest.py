@@ -101,8 +101,13 @@ def prefect_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     home = tmp_path_factory.mktemp("prefect")
     yield home
     env = {**os.environ, "PREFECT_HOME": str(home)}
-    subprocess.run([sys.executable, "-c", "from lvla.parallel import stop_server; stop_server()"], env=env,
-                   capture_output=True, check=False, timeout=120)  # fmt: skip
+    subprocess.run(
+        [sys.executable, "-c", "from lvla.parallel import stop_server; stop_server()"],
+        env=env,
+        capture_output=True,
+        check=False,
+        timeout=120,
+    )
 
 
 @pytest.fixture(scope="session")

@@ -21,9 +21,16 @@ def test_curate_and_pretrain_encoder_outputs(pipeline):
     encoder = load_encoder(repo.path / "artifacts/models/stl_encoder.pt")
     assert encoder.encode(["eventually[0:10](x >= 1.0)"], ("x", "y", "z")).shape == (1, 16)
     art = repo.path / "artifacts/curate"
-    tables = {name: read_table(art / f"{name}.parquet", schema, "curate") for name, schema in
-              (("groups", GROUPS_SCHEMA), ("demos", DEMOS_SCHEMA), ("pairs", PAIRS_SCHEMA),
-               ("pretrain", PRETRAIN_SCHEMA), ("eval_entries", ENTRIES_SCHEMA))}  # fmt: skip
+    tables = {
+        name: read_table(art / f"{name}.parquet", schema, "curate")
+        for name, schema in (
+            ("groups", GROUPS_SCHEMA),
+            ("demos", DEMOS_SCHEMA),
+            ("pairs", PAIRS_SCHEMA),
+            ("pretrain", PRETRAIN_SCHEMA),
+            ("eval_entries", ENTRIES_SCHEMA),
+        )
+    }
     assert all(t.num_rows > 0 for t in tables.values())
     stats = json.loads((art / "stats.json").read_text())
     assert stats["ours"]["formula_groups"] == tables["groups"].num_rows

@@ -12,8 +12,14 @@ from tests.e2e.conftest import ran
 from tests.stage_deps import closure, stage_scripts
 
 pytestmark = pytest.mark.e2e
-TABLES = ("table1_main", "table_safety", "ablation_encoder_init", "ablation_text_prompt",
-          "ablation_conditioning_location", "table_dataset")  # fmt: skip
+TABLES = (
+    "table1_main",
+    "table_safety",
+    "ablation_encoder_init",
+    "ablation_text_prompt",
+    "ablation_conditioning_location",
+    "table_dataset",
+)
 FIGURES = ("tasks", "ablations", "rho_histograms", "rollouts")
 RATES = ("stl_sat", "nl_task", "collision", "safe")
 

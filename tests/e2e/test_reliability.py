@@ -23,8 +23,7 @@ def _digests(root: Path) -> dict[str, str]:
     return {str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest() for p in files}
 
 
-def test_data_stages_are_byte_identical_across_runs_runners_workers_and_dask(pipeline, ran_repo, tmp_path,
-                                                                            monkeypatch):  # fmt: skip
+def test_data_stages_are_byte_identical_across_runs_runners_workers_and_dask(pipeline, ran_repo, tmp_path, monkeypatch):
     tiny_repo = ran_repo
     first = _digests(pipeline[0].path)  # threads runner, 1 worker (the tiny profile)
 
@@ -41,8 +40,9 @@ def test_data_stages_are_byte_identical_across_runs_runners_workers_and_dask(pip
     # The workers start in another directory than the project, as on a real cluster: a stage that handed
     # them a relative path would write outside the project (and fail here).
     monkeypatch.chdir(tmp_path)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      host="127.0.0.1") as cluster:  # fmt: skip
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, host="127.0.0.1"
+    ) as cluster:
         tiny_repo.set_param("orchestration.runner", "dask")
         tiny_repo.set_param("orchestration.dask_address", cluster.scheduler_address)
         ran = tiny_repo.dvc("repro", "--force", "--single-item", "crate", "render")
@@ -66,9 +66,14 @@ def test_sigkill_mid_write_leaves_no_truncated_file_and_the_next_repro_completes
     render = tiny_repo.path / "artifacts/render"
     for shard in render.glob("frames-*.parquet"):
         shard.unlink()
-    proc = subprocess.Popen([str(Path(tiny_repo.env["PATH"].split(os.pathsep)[0]) / "dvc"), "repro", "render"],
-                            cwd=tiny_repo.path, env=tiny_repo.env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    proc = subprocess.Popen(
+        [str(Path(tiny_repo.env["PATH"].split(os.pathsep)[0]) / "dvc"), "repro", "render"],
+        cwd=tiny_repo.path,
+        env=tiny_repo.env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     # Kill the whole stage (dvc, the stage process and its workers) as soon as the first shard is being written.
     started = _wait_for(lambda: render.is_dir() and any(render.iterdir()), timeout=300)
     os.killpg(proc.pid, signal.SIGKILL)

@@ -24,8 +24,10 @@ def _e(entry_id: int, split: str, formula: str) -> Entry:
     return Entry(entry_id, split, 1, formula, "fly", BOX, np.zeros((1, 3)), (entry_id,))
 
 
-ENTRIES = {0: [_e(1, "seen", "a"), _e(2, "seen", "b")], 3: [_e(3, "seen", "c"), _e(4, "unseen", "d"),
-                                                            _e(5, "unseen", "d"), _e(6, "lonely", "e")]}  # fmt: skip
+ENTRIES = {
+    0: [_e(1, "seen", "a"), _e(2, "seen", "b")],
+    3: [_e(3, "seen", "c"), _e(4, "unseen", "d"), _e(5, "unseen", "d"), _e(6, "lonely", "e")],
+}
 
 
 def test_each_entry_is_given_another_formula_of_its_own_split():
@@ -42,8 +44,10 @@ def test_each_entry_is_given_another_formula_of_its_own_split():
 def test_the_swap_is_seeded_by_the_entry_alone():
     a, b = swapped_entries(ENTRIES, seed=0), swapped_entries({3: ENTRIES[3], 0: ENTRIES[0]}, seed=0)
     assert [e.given_formula for e in a[0]] == [e.given_formula for e in b[0]]
-    draws = {tuple(e.given_formula for env in sorted(o) for e in o[env][:2])
-             for o in (swapped_entries(ENTRIES, seed=s) for s in range(20))}  # fmt: skip
+    draws = {
+        tuple(e.given_formula for env in sorted(o) for e in o[env][:2])
+        for o in (swapped_entries(ENTRIES, seed=s) for s in range(20))
+    }
     assert len(draws) > 1  # the global seed changes the draw
 
 

@@ -48,9 +48,18 @@ def test_box_faces_count_as_inside():
 def _rollouts(rho, task, collision, split="seen"):
     n = len(rho)
     rho = np.asarray(rho, dtype=float)
-    return pd.DataFrame({"entry_id": np.arange(n), "start": 0, "split": split, "rho": rho, "stl_sat": rho >= 0,
-                         "nl_task": task, "collision": collision,
-                         "safe": np.asarray(task) & ~np.asarray(collision)})  # fmt: skip
+    return pd.DataFrame(
+        {
+            "entry_id": np.arange(n),
+            "start": 0,
+            "split": split,
+            "rho": rho,
+            "stl_sat": rho >= 0,
+            "nl_task": task,
+            "collision": collision,
+            "safe": np.asarray(task) & ~np.asarray(collision),
+        }
+    )
 
 
 def test_summary_counts_zero_robustness_as_satisfied():
@@ -104,10 +113,18 @@ def test_exact_mcnemar_by_hand():
 
 
 def test_conditioning_gap_is_own_minus_swapped_on_the_same_rollouts():
-    own = pd.concat([_rollouts([1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
-                     _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen")])  # fmt: skip
-    swapped = pd.concat([_rollouts([-1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
-                         _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen")])  # fmt: skip
+    own = pd.concat(
+        [
+            _rollouts([1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
+            _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen"),
+        ]
+    )
+    swapped = pd.concat(
+        [
+            _rollouts([-1.0, 1.0, -1.0], [True] * 3, [False] * 3, "seen"),
+            _rollouts([1.0, -1.0], [True] * 2, [False] * 2, "unseen"),
+        ]
+    )
     out = conditioning(own, swapped, seed=0, resamples=500, level=0.95)
     seen = out["seen"]
     assert seen["stl_sat"] == pytest.approx(200 / 3) and seen["swapped_stl_sat"] == pytest.approx(100 / 3)

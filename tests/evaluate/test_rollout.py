@@ -24,8 +24,16 @@ GOAL = np.array([[[2.2, 3.7, 1.0], [2.6, 4.3, 1.5]]])  # the target in front of 
 
 def _entry(entry_id: int, n: int, formula: str = "always[0:20](z >= 0.5)") -> Entry:
     starts = np.array([[1.0, 4.0 + 0.05 * i, 1.4] for i in range(n)])
-    return Entry(entry_id, "seen", 1, formula, "fly to the front of the red crate", GOAL, starts,
-                 tuple(100 * entry_id + i for i in range(n)))  # fmt: skip
+    return Entry(
+        entry_id,
+        "seen",
+        1,
+        formula,
+        "fly to the front of the red crate",
+        GOAL,
+        starts,
+        tuple(100 * entry_id + i for i in range(n)),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -44,9 +52,26 @@ def _roll(setup, entries):
 def test_batched_rollouts_equal_one_by_one(setup):
     entries = [_entry(1, 3), _entry(2, 2, "eventually[0:10](x >= 1.2)")]
     batched = _roll(setup, entries)
-    alone = [r for e in entries for i in range(len(e.starts)) for r in
-             _roll(setup, [Entry(e.entry_id, e.split, e.task_id, e.formula, e.instruction, e.targets,
-                                 e.starts[i : i + 1], e.seeds[i : i + 1])])]  # fmt: skip
+    alone = [
+        r
+        for e in entries
+        for i in range(len(e.starts))
+        for r in _roll(
+            setup,
+            [
+                Entry(
+                    e.entry_id,
+                    e.split,
+                    e.task_id,
+                    e.formula,
+                    e.instruction,
+                    e.targets,
+                    e.starts[i : i + 1],
+                    e.seeds[i : i + 1],
+                )
+            ],
+        )
+    ]
     assert len(batched) == len(alone) == 5
     for b, a in zip(batched, alone, strict=True):
         assert (b["entry_id"], b["seed"]) == (a["entry_id"], a["seed"])
@@ -93,10 +118,19 @@ class StraightAhead(torch.nn.Module):
 
 def test_collision_task_and_robustness_at_known_steps():
     exact = EvalConfig(episode_steps=20, actions_per_query=6, resolution=32, sim=sim_config(sigma_w=0.0))
-    entry = Entry(7, "seen", 1, "eventually[0:20](x >= 2.5)", "fly to the front of the red crate", GOAL,
-                  np.array([[2.05, 4.0, 1.4]]), (3,))  # fmt: skip
-    (r,) = rollout_warehouse(StraightAhead(), Processor(SMALL, NORM), complete_mjcf(one_box()), one_box(), [entry],
-                             exact, ("x", "y", "z"))  # fmt: skip
+    entry = Entry(
+        7,
+        "seen",
+        1,
+        "eventually[0:20](x >= 2.5)",
+        "fly to the front of the red crate",
+        GOAL,
+        np.array([[2.05, 4.0, 1.4]]),
+        (3,),
+    )
+    (r,) = rollout_warehouse(
+        StraightAhead(), Processor(SMALL, NORM), complete_mjcf(one_box()), one_box(), [entry], exact, ("x", "y", "z")
+    )
     np.testing.assert_allclose(r["trajectory"][:, 0], 2.05 + 0.1 * np.arange(21), atol=1e-6)
     # The cylinder (r = 0.2) touches the box face x = 3.0 once the centre passes 2.8: at x = 2.85, step 8,
     # the 8th executed action (index 7).

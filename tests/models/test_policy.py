@@ -17,9 +17,19 @@ from lvla.models.processor import Normalizer, Processor
 from tests.defaults import encoder_config, policy_config
 from tests.sim.scenes import one_box
 
-SMALL = policy_config(resolution=32, width=32, expert_width=32, layers=2, heads=2, head_dim=16, chunk=8,
-                     inference_steps=4, max_instruction_tokens=24, max_formula_tokens=48,
-                     encoder=encoder_config(width=16, layers=2, out_dim=16))  # fmt: skip
+SMALL = policy_config(
+    resolution=32,
+    width=32,
+    expert_width=32,
+    layers=2,
+    heads=2,
+    head_dim=16,
+    chunk=8,
+    inference_steps=4,
+    max_instruction_tokens=24,
+    max_formula_tokens=48,
+    encoder=encoder_config(width=16, layers=2, out_dim=16),
+)
 NORM = Normalizer(
     (0.0, 0.0, 0.0), (0.5, 0.5, 0.2), (5.0, 4.0, 1.5, 0, 1, 0, 0, 0, 100), (2.0, 2.0, 0.5, 1, 1, 1, 1, 1, 100)
 )
@@ -31,9 +41,15 @@ VARIANTS = [("graph", "prefix"), ("graph", "action_expert"), ("text", "prefix"),
 def _batch(cfg: PolicyConfig, formula: str = F1, b: int = 3, seed: int = 0) -> dict:
     rng = np.random.default_rng(seed)
     frames = rng.integers(0, 255, (b, cfg.resolution, cfg.resolution, 3), dtype=np.uint8)
-    batch = Processor(cfg, NORM).observations(frames, frames[::-1].copy(), ["fly to the top of the red shelf"] * b,
-                                              [formula] * b, rng.normal(size=(b, 7)), np.arange(b) * 40,
-                                              [one_box()] * b)  # fmt: skip
+    batch = Processor(cfg, NORM).observations(
+        frames,
+        frames[::-1].copy(),
+        ["fly to the top of the red shelf"] * b,
+        [formula] * b,
+        rng.normal(size=(b, 7)),
+        np.arange(b) * 40,
+        [one_box()] * b,
+    )
     batch["actions"] = torch.as_tensor(rng.normal(size=(b, cfg.chunk, 3)), dtype=torch.float32)
     return batch
 
@@ -116,8 +132,9 @@ def test_block_mask_and_split_attention_equal_one_masked_attention():
     new_a = layer.expert_step(a, cond, k, v, prefix_mask)
     qp, kp, vp = layer.prefix.project(p, None)
     qa, ka, va = layer.expert.project(a, cond)
-    full = F.scaled_dot_product_attention(torch.cat([qp, qa], 2), torch.cat([kp, ka], 2), torch.cat([vp, va], 2),
-                                          attn_mask=mask[None, None])  # fmt: skip
+    full = F.scaled_dot_product_attention(
+        torch.cat([qp, qa], 2), torch.cat([kp, ka], 2), torch.cat([vp, va], 2), attn_mask=mask[None, None]
+    )
     torch.testing.assert_close(layer.prefix.finish(p, full[:, :, :4], None)[:, [0, 1, 3]], new_p[:, [0, 1, 3]])
     torch.testing.assert_close(layer.expert.finish(a, full[:, :, 4:], cond), new_a)
 

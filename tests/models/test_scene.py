@@ -27,8 +27,9 @@ def test_an_asset_token_is_its_words_and_its_box_in_the_room_and_from_the_drone(
 
 def test_mentions_rank_the_assets_in_the_order_the_instruction_names_them():
     tokens = SceneTokens.of(one_box(), Tokenizer())
-    np.testing.assert_array_equal(tokens.mentions("fly to the front of the red crate, then return to the start pad"),
-                                  [1, 2])  # fmt: skip
+    np.testing.assert_array_equal(
+        tokens.mentions("fly to the front of the red crate, then return to the start pad"), [1, 2]
+    )
     np.testing.assert_array_equal(tokens.mentions("fly to the start pad"), [0, 1])
 
 

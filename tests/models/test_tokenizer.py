@@ -11,8 +11,23 @@ def test_numbers_are_spelled_digit_by_digit():
     tok = Tokenizer()
     assert tok.tokens("x >= 12.5") == ["x", ">=", "1", "2", ".", "5"]
     assert tok.tokens("eventually[0:40](z <= -0.25)") == [
-        "eventually", "[", "0", ":", "4", "0", "]", "(", "z", "<=", "-", "0", ".", "2", "5", ")",
-    ]  # fmt: skip
+        "eventually",
+        "[",
+        "0",
+        ":",
+        "4",
+        "0",
+        "]",
+        "(",
+        "z",
+        "<=",
+        "-",
+        "0",
+        ".",
+        "2",
+        "5",
+        ")",
+    ]
 
 
 def test_ids_and_padding():

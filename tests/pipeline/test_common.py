@@ -45,13 +45,17 @@ def test_unknown_stages_and_items_are_named():
 
 def test_logged_params_are_exactly_the_listed_keys():
     logged = _common.logged_params(["seed", "sim.heading_smoothing", "train.methods.base"], EVERYTHING)
-    assert logged == {"seed": EVERYTHING["seed"], "sim": {"heading_smoothing": EVERYTHING["sim"]["heading_smoothing"]},
-                      "train": {"methods": {"base": EVERYTHING["train"]["methods"]["base"]}}}  # fmt: skip
+    assert logged == {
+        "seed": EVERYTHING["seed"],
+        "sim": {"heading_smoothing": EVERYTHING["sim"]["heading_smoothing"]},
+        "train": {"methods": {"base": EVERYTHING["train"]["methods"]["base"]}},
+    }
 
 
 def test_every_path_comes_from_the_command_line():
-    io = _common.stage_io(["base", "--checkpoint", "a/b.pt", "--train-state", "s.pt"], ("checkpoint", "train_state"),
-                          keyed=True)  # fmt: skip
+    io = _common.stage_io(
+        ["base", "--checkpoint", "a/b.pt", "--train-state", "s.pt"], ("checkpoint", "train_state"), keyed=True
+    )
     assert io.key == "base" and io.checkpoint == Path("a/b.pt") and io.train_state == Path("s.pt")
     with pytest.raises(SystemExit):
         _common.stage_io([], ("bank",), keyed=False)

@@ -17,13 +17,18 @@ def test_rows_follow_split_then_method_order_and_hold_the_gap(tmp_path):
         "base": pd.concat([_rollouts([True, False], "unseen_parameter"), _rollouts([True, True], "seen")]),
         "logic_vla": pd.concat([_rollouts([True, True], "seen"), _rollouts([True, False], "unseen_parameter")]),
     }
-    swapped = {"base": own["base"],
-               "logic_vla": pd.concat([_rollouts([False, True], "seen"),
-                                       _rollouts([True, False], "unseen_parameter")])}  # fmt: skip
+    swapped = {
+        "base": own["base"],
+        "logic_vla": pd.concat([_rollouts([False, True], "seen"), _rollouts([True, False], "unseen_parameter")]),
+    }
     frame = conditioning_frame(own, swapped, seed=0, resamples=200, level=0.95)
     assert list(frame.columns) == list(COLUMNS)
-    assert list(frame.index) == [("Seen", "π0.5 (base)"), ("Seen", "Logic-VLA"), ("Unseen Parameter", "π0.5 (base)"),
-                                 ("Unseen Parameter", "Logic-VLA")]  # fmt: skip
+    assert list(frame.index) == [
+        ("Seen", "π0.5 (base)"),
+        ("Seen", "Logic-VLA"),
+        ("Unseen Parameter", "π0.5 (base)"),
+        ("Unseen Parameter", "Logic-VLA"),
+    ]
     row = frame.loc[("Seen", "Logic-VLA")]
     assert (row["STL Sat, own φ"], row["STL Sat, swapped φ"], row["gap (points)"]) == (100.0, 50.0, 50.0)
     assert row["McNemar p"] == pytest.approx(1.0)  # one discordant pair: 2 · ½, capped at 1

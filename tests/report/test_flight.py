@@ -10,8 +10,16 @@ from lvla.report.flight import COLUMNS, flight_frame, flown, write_flight
 
 
 def _rollouts(trajectories: list[list[tuple]], collisions: list[int], sat: list[bool], split: str) -> pd.DataFrame:
-    return pd.DataFrame({"entry_id": range(len(sat)), "start": 0, "split": split, "stl_sat": sat,
-                         "first_collision": collisions, "trajectory": trajectories})  # fmt: skip
+    return pd.DataFrame(
+        {
+            "entry_id": range(len(sat)),
+            "start": 0,
+            "split": split,
+            "stl_sat": sat,
+            "first_collision": collisions,
+            "trajectory": trajectories,
+        }
+    )
 
 
 def test_flown_stops_before_the_first_colliding_step():
@@ -22,12 +30,25 @@ def test_flown_stops_before_the_first_colliding_step():
 
 
 def test_hand_computed_rows_and_the_relative_step(tmp_path):
-    base = _rollouts([[(0, 0, 0), (0.1, 0, 0), (0.1, 0.2, 0), (0.1, 0.2, 0.2)],  # steps 0.1, 0.2, 0.2
-                      [(0, 0, 0), (0.3, 0, 0), (0.3, 0.4, 0)]],  # collides at step 1: steps 0.3
-                     [-1, 1], [True, False], "seen")  # fmt: skip
-    logic = _rollouts([[(0, 0, 0), (0.35, 0, 0)], [(1, 0, 0), (1, 0.35, 0)],
-                       [(0, 0, 0), (5, 0, 0)]],  # crashes at its first step: no flight, path 0
-                      [-1, -1, 0], [True, True, False], "seen")  # fmt: skip
+    base = _rollouts(
+        [
+            [(0, 0, 0), (0.1, 0, 0), (0.1, 0.2, 0), (0.1, 0.2, 0.2)],  # steps 0.1, 0.2, 0.2
+            [(0, 0, 0), (0.3, 0, 0), (0.3, 0.4, 0)],
+        ],  # collides at step 1: steps 0.3
+        [-1, 1],
+        [True, False],
+        "seen",
+    )
+    logic = _rollouts(
+        [
+            [(0, 0, 0), (0.35, 0, 0)],
+            [(1, 0, 0), (1, 0.35, 0)],
+            [(0, 0, 0), (5, 0, 0)],
+        ],  # crashes at its first step: no flight, path 0
+        [-1, -1, 0],
+        [True, True, False],
+        "seen",
+    )
     frame = flight_frame({"base": base, "logic_vla": logic})
     assert list(frame.columns) == list(COLUMNS)
     b, lv = frame.loc[("Seen", "π0.5 (base)")], frame.loc[("Seen", "Logic-VLA")]

@@ -19,8 +19,11 @@ def _split(stl: float, nl: float, coll: float) -> dict:
 
 
 def _metrics(stl: float) -> dict:
-    return {"seen": _split(stl, 90.0, 0.0), "unseen_parameter": _split(stl, 80.0, 2.0),
-            "unseen_structure": _split(stl, 70.0, 4.0)}  # fmt: skip
+    return {
+        "seen": _split(stl, 90.0, 0.0),
+        "unseen_parameter": _split(stl, 80.0, 2.0),
+        "unseen_structure": _split(stl, 70.0, 4.0),
+    }
 
 
 def _paired(diff: float) -> dict:
@@ -45,8 +48,11 @@ def test_rates_show_every_replica_and_the_mean_and_range():
 
 
 def test_paired_differences_seed_by_seed_with_the_spread():
-    paired = {"logic_vla_vs_stl_sft": _paired(10.0), "logic_vla_seed2_vs_stl_sft_seed2": _paired(-2.0),
-              "logic_vla_vs_base": _paired(99.0)}  # fmt: skip
+    paired = {
+        "logic_vla_vs_stl_sft": _paired(10.0),
+        "logic_vla_seed2_vs_stl_sft_seed2": _paired(-2.0),
+        "logic_vla_vs_base": _paired(99.0),
+    }
     lines = paired_markdown(paired, "logic_vla", "stl_sft", METHODS).splitlines()
     assert len(lines) == 5  # seed 3 has no comparison in the report: left out
     assert lines[2].startswith("| 1 (`logic_vla` − `stl_sft`) | +10.0 [+5.0, +15.0], p 0.5 |")
@@ -66,8 +72,10 @@ def test_the_cli_writes_both_tables(tmp_path, capsys):
         json.dumps({"logic_vla_vs_stl_sft": _paired(5.0), "logic_vla_seed2_vs_stl_sft_seed2": _paired(8.0)})
     )
     out = tmp_path / "seeds.md"
-    assert main(["seeds", "stl_sft", "logic_vla", "--metrics", str(folder), "--paired", str(paired),
-                 "--out", str(out)]) == 0  # fmt: skip
+    assert (
+        main(["seeds", "stl_sft", "logic_vla", "--metrics", str(folder), "--paired", str(paired), "--out", str(out)])
+        == 0
+    )
     text = out.read_text()
     assert text == capsys.readouterr().out
     assert (

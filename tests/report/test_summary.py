@@ -8,8 +8,9 @@ from lvla.report.summary import FRESH, fresh_seen, paired_comparisons
 
 
 def _rollouts(split_ids: list[tuple[str, int]], sat: list[bool]) -> pd.DataFrame:
-    return pd.DataFrame({"split": [s for s, _ in split_ids], "entry_id": [i for _, i in split_ids],
-                         "start": 0, "stl_sat": sat})  # fmt: skip
+    return pd.DataFrame(
+        {"split": [s for s, _ in split_ids], "entry_id": [i for _, i in split_ids], "start": 0, "stl_sat": sat}
+    )
 
 
 # Seen entries 0, 1, 2 (one start each), then one entry of each Unseen split.
@@ -24,8 +25,9 @@ def test_fresh_seen_is_the_seen_entries_after_the_selection():
 
 
 def test_the_comparison_is_also_given_on_the_fresh_seen_entries():
-    out = paired_comparisons({"a": A, "b": B}, [("a", "b")], seed=0, resamples=200, level=0.95,
-                             selection_entries=1)["a_vs_b"]  # fmt: skip
+    out = paired_comparisons({"a": A, "b": B}, [("a", "b")], seed=0, resamples=200, level=0.95, selection_entries=1)[
+        "a_vs_b"
+    ]
     # Seen: a − b = (1, 0, −1) → 0 points; fresh (entries 1, 2): (0, −1) → −50 points, one discordant pair for b.
     assert out["seen"]["difference"] == 0.0 and out["seen"]["pairs"] == 3
     assert out[FRESH]["difference"] == -50.0 and out[FRESH]["pairs"] == 2

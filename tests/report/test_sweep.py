@@ -6,20 +6,34 @@ from lvla.report.sweep import SweepRow, rows_from_experiments, sweep_markdown
 
 
 def _split(stl: float, nl: float, coll: float) -> dict:
-    return {"stl_sat": stl, "stl_sat_ci": [stl - 5, stl + 5], "nl_task": nl, "nl_task_ci": [nl - 1, nl + 1],
-            "collision": coll, "collision_ci": [0.0, coll + 2]}  # fmt: skip
+    return {
+        "stl_sat": stl,
+        "stl_sat_ci": [stl - 5, stl + 5],
+        "nl_task": nl,
+        "nl_task_ci": [nl - 1, nl + 1],
+        "collision": coll,
+        "collision_ci": [0.0, coll + 2],
+    }
 
 
 def test_rows_show_the_seen_split_only_with_intervals():
     seen = _split(60.0, 40.0, 5.0) | {"conditioning_gap": {"difference": 3.3, "ci": [-1.7, 8.3]}}
     unseen = _split(99.0, 99.0, 99.0)
-    rows = [SweepRow("x1", {"train.methods.logic_vla.optim.lr": 3e-05}, {"seen": seen, "unseen_parameter": unseen},
-                     {"held_out_delta_positive_after": 0.625}),
-            SweepRow("x0", {}, {"seen": _split(50.0, 45.0, 10.0)}, {})]  # fmt: skip
+    rows = [
+        SweepRow(
+            "x1",
+            {"train.methods.logic_vla.optim.lr": 3e-05},
+            {"seen": seen, "unseen_parameter": unseen},
+            {"held_out_delta_positive_after": 0.625},
+        ),
+        SweepRow("x0", {}, {"seen": _split(50.0, 45.0, 10.0)}, {}),
+    ]
     lines = sweep_markdown(rows).splitlines()
     assert lines[0].startswith("| experiment | overrides | held-out Δ > 0 (%) | Seen STL Sat (%)")
-    assert lines[2] == ("| x1 | `train.methods.logic_vla.optim.lr=3e-05` | 62.5 | 60.0 [55.0, 65.0] | 40.0 [39.0, 41.0]"
-                        " | 5.0 [0.0, 7.0] | +3.3 [-1.7, +8.3] |")  # fmt: skip
+    assert lines[2] == (
+        "| x1 | `train.methods.logic_vla.optim.lr=3e-05` | 62.5 | 60.0 [55.0, 65.0] | 40.0 [39.0, 41.0]"
+        " | 5.0 [0.0, 7.0] | +3.3 [-1.7, +8.3] |"
+    )
     assert lines[3] == "| x0 | (the default) | – | 50.0 [45.0, 55.0] | 45.0 [44.0, 46.0] | 10.0 [0.0, 12.0] | – |"
     assert "99.0" not in "\n".join(lines)  # the Unseen splits never reach the table
 
@@ -36,9 +50,11 @@ def _state(rev, name, lr, seen, held):
 def test_rows_from_dvc_exp_show_json_diff_each_experiment_against_its_baseline():
     base = _state("abcdef0123", None, 3e-4, _split(50.0, 40.0, 5.0), 0.5)
     queued = {"rev": "q", "name": "queued", "data": {"params": {}, "metrics": {}}}
-    shown = [{"rev": "workspace", "data": {}},
-             base | {"experiments": [{"revs": [_state("e1", "lr-low", 3e-5, _split(60.0, 40.0, 5.0), 0.7)]},
-                                     {"revs": [queued]}]}]  # fmt: skip
+    shown = [
+        {"rev": "workspace", "data": {}},
+        base
+        | {"experiments": [{"revs": [_state("e1", "lr-low", 3e-5, _split(60.0, 40.0, 5.0), 0.7)]}, {"revs": [queued]}]},
+    ]
     rows = rows_from_experiments(shown, "logic_vla")
     assert [(r.name, dict(r.overrides)) for r in rows] == [
         ("abcdef0 (baseline)", {}),

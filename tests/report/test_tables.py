@@ -28,8 +28,21 @@ METHODS = [*MAIN_METHODS, *{m for _, _, rows in ABLATIONS for m in rows.values()
 
 def _metrics(sat: dict[str, float] | None = None, task: dict[str, float] | None = None) -> dict:
     sat, task = sat or {}, task or {}
-    return {m: {s: {"stl_sat": sat.get(m, 50.0), "nl_task": task.get(m, 80.0), "rho_mean": 0.1, "rho_std": 1.0,
-                    "rho_min": -2.0, "collision": 10.0, "safe": 70.0} for s in SPLITS} for m in METHODS}  # fmt: skip
+    return {
+        m: {
+            s: {
+                "stl_sat": sat.get(m, 50.0),
+                "nl_task": task.get(m, 80.0),
+                "rho_mean": 0.1,
+                "rho_std": 1.0,
+                "rho_min": -2.0,
+                "collision": 10.0,
+                "safe": 70.0,
+            }
+            for s in SPLITS
+        }
+        for m in METHODS
+    }
 
 
 def test_main_table_side_by_side_difference():
@@ -67,8 +80,9 @@ def test_dataset_table_and_files(tmp_path):
     assert table.side_by_side.loc["trajectories_D", ("count", "paper")] == 3000
     assert table.side_by_side.loc["eval_entries_seen", ("count", "diff")] == 12 - 60
     written = write_table(table, tmp_path)
-    assert sorted(p.name for p in written) == sorted(f"table_dataset{s}.{e}" for s in ("", "_vs_paper")
-                                                     for e in ("md", "tex", "csv"))  # fmt: skip
+    assert sorted(p.name for p in written) == sorted(
+        f"table_dataset{s}.{e}" for s in ("", "_vs_paper") for e in ("md", "tex", "csv")
+    )
     assert "| trajectories_D | 1104.00 | 3000.00 | -1896.00 |" in (tmp_path / "table_dataset_vs_paper.md").read_text()
     tex = (tmp_path / "table_dataset.tex").read_text()
     assert r"\begin{tabular}" in tex and r"eval\_entries\_seen" in tex
@@ -77,12 +91,16 @@ def test_dataset_table_and_files(tmp_path):
 
 
 def test_verdict_follows_the_numbers():
-    paper_like = _metrics({"base": 40, "stl_sft": 60, "smooth_1x": 70, "smooth_2x": 75, "logic_vla": 80},
-                          {"base": 90, "stl_sft": 88, "smooth_1x": 70, "smooth_2x": 45, "logic_vla": 88})  # fmt: skip
+    paper_like = _metrics(
+        {"base": 40, "stl_sft": 60, "smooth_1x": 70, "smooth_2x": 75, "logic_vla": 80},
+        {"base": 90, "stl_sft": 88, "smooth_1x": 70, "smooth_2x": 45, "logic_vla": 88},
+    )
     assert finding_logic_vla(paper_like)[0] and finding_smooth(paper_like)[0]
     assert verdict(paper_like).startswith("Our run reproduces both")
-    worse = _metrics({"base": 40, "stl_sft": 60, "smooth_1x": 70, "smooth_2x": 85, "logic_vla": 80},
-                     {"base": 90, "stl_sft": 88, "smooth_1x": 70, "smooth_2x": 45, "logic_vla": 70})  # fmt: skip
+    worse = _metrics(
+        {"base": 40, "stl_sft": 60, "smooth_1x": 70, "smooth_2x": 85, "logic_vla": 80},
+        {"base": 90, "stl_sft": 88, "smooth_1x": 70, "smooth_2x": 45, "logic_vla": 70},
+    )
     holds, text = finding_logic_vla(worse)
     assert not holds and "highest is Smooth 2× at 85.0%" in text
     assert verdict(worse).startswith("Our run reproduces one")
@@ -96,8 +114,9 @@ def test_the_smooth_finding_needs_the_whole_chain_in_order():
     broken = _metrics(sat, {"base": 90, "stl_sft": 70, "smooth_1x": 78, "smooth_2x": 50, "logic_vla": 88})
     holds, text = finding_smooth(broken)
     assert not holds and "NL task 70.0 → 78.0 → 50.0%" in text
-    lower_sat = _metrics(sat | {"smooth_1x": 55}, {"base": 90, "stl_sft": 80, "smooth_1x": 70, "smooth_2x": 50,
-                                                   "logic_vla": 88})  # fmt: skip
+    lower_sat = _metrics(
+        sat | {"smooth_1x": 55}, {"base": 90, "stl_sft": 80, "smooth_1x": 70, "smooth_2x": 50, "logic_vla": 88}
+    )
     assert not finding_smooth(lower_sat)[0]
 
 

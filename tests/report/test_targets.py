@@ -20,9 +20,13 @@ def _metrics() -> dict:
 
 
 def _paired() -> dict:
-    return {"logic_vla_vs_stl_sft": {"seen": {"difference": 12.0, "ci": [4.0, 20.0]},  # ≥ 10, above 0, half-width 8
-                                     "unseen_parameter": {"difference": 11.0, "ci": [-1.0, 23.0]},  # straddles 0
-                                     "unseen_structure": {"difference": 2.0, "ci": [-3.0, 7.0]}}}  # fmt: skip
+    return {
+        "logic_vla_vs_stl_sft": {
+            "seen": {"difference": 12.0, "ci": [4.0, 20.0]},  # ≥ 10, above 0, half-width 8
+            "unseen_parameter": {"difference": 11.0, "ci": [-1.0, 23.0]},  # straddles 0
+            "unseen_structure": {"difference": 2.0, "ci": [-3.0, 7.0]},
+        }
+    }
 
 
 def _conditioning() -> pd.DataFrame:

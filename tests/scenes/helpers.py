@@ -26,8 +26,12 @@ def check_invariants(w: Warehouse, spec: SceneConfig) -> None:
     boxes = w.obstacle_boxes
     assert boxes.shape == (len(w.obstacles), 2, 3)
     counts = {kind: sum(o.kind == kind for o in w.obstacles) for kind in ("shelf", "crate", "pallet", "table")}
-    for kind, (lo, hi) in {"shelf": spec.n_shelves, "crate": spec.n_crates, "pallet": spec.n_pallets,
-                           "table": spec.n_tables}.items():  # fmt: skip
+    for kind, (lo, hi) in {
+        "shelf": spec.n_shelves,
+        "crate": spec.n_crates,
+        "pallet": spec.n_pallets,
+        "table": spec.n_tables,
+    }.items():
         assert lo <= counts[kind] <= hi
     names = [o.name for o in w.obstacles]
     assert len(set(names)) == len(names)

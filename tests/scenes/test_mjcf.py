@@ -48,8 +48,13 @@ def test_loads_with_matching_geoms(warehouse):
 def test_walls_bound_the_workspace_from_outside(warehouse):
     model = mujoco.MjModel.from_xml_string(warehouse_mjcf(warehouse))
     lo, hi = np.array(warehouse.workspace_lo), np.array(warehouse.workspace_hi)
-    inner = {"wall_west": (0, lo[0], 1), "wall_east": (0, hi[0], -1), "wall_south": (1, lo[1], 1),
-             "wall_north": (1, hi[1], -1), "wall_ceiling": (2, hi[2], -1)}  # fmt: skip
+    inner = {
+        "wall_west": (0, lo[0], 1),
+        "wall_east": (0, hi[0], -1),
+        "wall_south": (1, lo[1], 1),
+        "wall_north": (1, hi[1], -1),
+        "wall_ceiling": (2, hi[2], -1),
+    }
     for name, (axis, face, sign) in inner.items():
         g = _geom(model, name)
         assert g.contype[0] == 1 and g.conaffinity[0] == 1

@@ -38,14 +38,22 @@ def test_heading_follows_travel_smoothed_and_holds_when_hovering():
     np.testing.assert_allclose(yaws, [math.pi, 0.0, 0.0, 0.0, -math.pi / 2])
 
 
-CFG = RenderConfig(resolution=16, stride=10, hover_stride=20, episode_steps=45, smoothing=0.5, rate_hz=10.0,
-                   shard_size=2)  # fmt: skip
+CFG = RenderConfig(
+    resolution=16, stride=10, hover_stride=20, episode_steps=45, smoothing=0.5, rate_hz=10.0, shard_size=2
+)
 
 
 def _shard(tmp_path, index=0):
     pos = np.column_stack([np.linspace(1.0, 2.0, 23), np.full(23, 4.0), np.full(23, 1.4)])
-    return Shard(index, tmp_path / f"frames-{index:04d}.parquet", (7, 8), (0, 0), (pos, pos[:5]),
-                 {0: complete_mjcf(one_box())}, CFG)  # fmt: skip
+    return Shard(
+        index,
+        tmp_path / f"frames-{index:04d}.parquet",
+        (7, 8),
+        (0, 0),
+        (pos, pos[:5]),
+        {0: complete_mjcf(one_box())},
+        CFG,
+    )
 
 
 def test_shard_rows_states_and_pixels(tmp_path):

@@ -92,8 +92,12 @@ def test_replaying_certified_demonstrations_never_collides():
         if not trajectories:
             continue
         length = max(len(t.position) for t in trajectories)
-        chunks = np.stack([np.concatenate([t.position[1:], np.repeat(t.position[-1:], length - len(t.position), 0)])
-                           for t in trajectories])  # fmt: skip
+        chunks = np.stack(
+            [
+                np.concatenate([t.position[1:], np.repeat(t.position[-1:], length - len(t.position), 0)])
+                for t in trajectories
+            ]
+        )
         sim.reset(np.stack([t.position[0] for t in trajectories]), seeds=list(range(len(trajectories))))
         assert not sim.execute(chunks).any()
         for traj, flown in zip(trajectories, sim.trajectory(), strict=True):

@@ -38,8 +38,9 @@ def test_ipo_two_pair_toy():
 
 
 def test_anchor_inactive_when_the_satisfying_rollout_improves():
-    loss, terms = ipo_objective(torch.tensor([0.5]), torch.tensor([1.0]), torch.tensor([0.9]), torch.tensor([1.0]),
-                                1.0, 0.0, 1.0, 10.0)  # fmt: skip
+    loss, terms = ipo_objective(
+        torch.tensor([0.5]), torch.tensor([1.0]), torch.tensor([0.9]), torch.tensor([1.0]), 1.0, 0.0, 1.0, 10.0
+    )
     assert terms["anchor"].item() == 0.0 and loss.item() == pytest.approx(0.5 * 0.4**2)
 
 

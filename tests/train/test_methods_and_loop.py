@@ -119,8 +119,9 @@ def test_a_state_from_other_inputs_is_ignored(tmp_path, capsys):
 
     def step(generator):
         calls.append(1)
-        return flow_matching_step(policy, processor, demos, samples, objective_config(batch_size=4), generator,
-                                  torch.device("cpu"))  # fmt: skip
+        return flow_matching_step(
+            policy, processor, demos, samples, objective_config(batch_size=4), generator, torch.device("cpu")
+        )
 
     train_loop(policy, step, loop_config(4, warmup=1), NullTracker(), 0, tmp_path / "state.pt", "other", "t")
     assert len(calls) == 4 and "starting over" in capsys.readouterr().err

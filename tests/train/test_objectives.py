@@ -81,8 +81,16 @@ def _train(step, policy, steps=60):
         losses.append(loss.item())
         return loss, logs, n
 
-    train_loop(policy, recording, loop_config(steps, lr=3e-3, warmup=2, save_every=10**6, log_every=10),
-               NullTracker(), 0, state_path=_tmp_state(), fingerprint="x", desc="test")  # fmt: skip
+    train_loop(
+        policy,
+        recording,
+        loop_config(steps, lr=3e-3, warmup=2, save_every=10**6, log_every=10),
+        NullTracker(),
+        0,
+        state_path=_tmp_state(),
+        fingerprint="x",
+        desc="test",
+    )
     return np.mean(losses[:5]), np.mean(losses[-5:])
 
 
@@ -93,8 +101,9 @@ def _tmp_state():
     return Path(tempfile.mkdtemp()) / "state.pt"
 
 
-@pytest.mark.parametrize(("spec", "location"), [("none", "prefix"), ("graph", "prefix"), ("text", "prefix"),
-                                                ("graph", "action_expert")])  # fmt: skip
+@pytest.mark.parametrize(
+    ("spec", "location"), [("none", "prefix"), ("graph", "prefix"), ("text", "prefix"), ("graph", "action_expert")]
+)
 def test_flow_matching_methods_lower_their_loss(spec, location):
     demos, cfg = demonstrations(), config(spec_input=spec, spec_location=location)
     torch.manual_seed(0)
@@ -112,8 +121,9 @@ def test_smooth_method_lowers_its_loss():
     torch.manual_seed(0)
     policy = Policy(cfg)
     s = objective_config(batch_size=8, smooth_weight=0.5)
-    first, last = _train(lambda g: smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, g, DEVICE),
-                         policy)  # fmt: skip
+    first, last = _train(
+        lambda g: smooth_step(policy, Processor(cfg, NORM), demos, _sft_samples(demos), s, g, DEVICE), policy
+    )
     assert last < first
 
 

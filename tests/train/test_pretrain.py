@@ -73,8 +73,9 @@ def trained(synthetic) -> tuple[STLEncoder, list[dict], NullTracker]:
 
 def test_pretraining_loss_falls_and_validation_signs_are_learned(trained):
     _, history, _ = trained
-    print("\n".join(f"{h['epoch']:2d} " + " ".join(f"{k}={v:.3f}" for k, v in h.items() if k != "epoch")
-                    for h in history))  # fmt: skip
+    print(
+        "\n".join(f"{h['epoch']:2d} " + " ".join(f"{k}={v:.3f}" for k, v in h.items() if k != "epoch") for h in history)
+    )
     assert [h["epoch"] for h in history] == list(range(CFG.epochs + 1))
     assert history[-1]["train_loss"] < 0.6 * history[0]["train_loss"]
     assert history[-1]["validation_loss"] < 0.6 * history[0]["validation_loss"]
@@ -86,8 +87,9 @@ def test_pretraining_loss_falls_and_validation_signs_are_learned(trained):
 def test_metrics_are_logged_per_epoch(trained):
     _, history, tracker = trained
     assert [step for step, _ in tracker.metrics] == list(range(CFG.epochs + 1))
-    names = {"train_loss"} | {f"{p}_{m}" for p in ("validation", "unseen_parameter")
-                              for m in ("loss", "sign_accuracy", "spearman")}  # fmt: skip
+    names = {"train_loss"} | {
+        f"{p}_{m}" for p in ("validation", "unseen_parameter") for m in ("loss", "sign_accuracy", "spearman")
+    }
     assert all(set(m) == names for _, m in tracker.metrics)
     assert tracker.metrics[-1][1] == {k: v for k, v in history[-1].items() if k != "epoch"}
 
@@ -97,8 +99,9 @@ def test_same_seed_gives_identical_weights(synthetic):
     small = pairs[pairs["formula_id"] < 108].iloc[::3]
     cfg = pretrain_config(epochs=1, batch_size=64, traj_width=16, head_width=16, seed=11)
     runs = [pretrain_encoder(ENC, cfg, SIGNALS, texts, traj, small, NullTracker())[0] for _ in range(2)]
-    other = pretrain_encoder(ENC, pretrain_config(**{**cfg.__dict__, "seed": 12}), SIGNALS, texts, traj, small,
-                             NullTracker())[0]  # fmt: skip
+    other = pretrain_encoder(
+        ENC, pretrain_config(**{**cfg.__dict__, "seed": 12}), SIGNALS, texts, traj, small, NullTracker()
+    )[0]
     a, b, c = (r.state_dict() for r in (*runs, other))
     assert all(torch.equal(a[k], b[k]) for k in a)
     assert not all(torch.equal(a[k], c[k]) for k in a)

@@ -42,8 +42,9 @@ def _groups(instances: Sequence[Instance], spec: CrateConfig, draws: int, rng: n
     for instance in instances:
         inner = np.stack([inner_box(t) for t in instance.targets])
         for corridor in _corridors(instance, spec, Counter()):
-            durations = allocate(corridor.lengths, corridor.leg_ends, rng.uniform(*spec.duration_range), spec.rate_hz,
-                                 spec.t_max)  # fmt: skip
+            durations = allocate(
+                corridor.lengths, corridor.leg_ends, rng.uniform(*spec.duration_range), spec.rate_hz, spec.t_max
+            )
             reach = dict(zip(corridor.leg_ends, inner, strict=True))
             picks = [(rng.uniform(*instance.start), _attractors(corridor.boxes, spec.sigma, rng)) for _ in range(draws)]
             groups.append((corridor.boxes, reach, durations, picks))

@@ -26,15 +26,22 @@ def _batch(cfg: PolicyConfig, warehouse: Warehouse, size: int, rng: np.random.Ge
     dim = cfg.state_dim
     norm = Normalizer((0.0, 0.0, 0.0), (0.5, 0.5, 0.2), np.zeros(dim), np.ones(dim))
     frames = rng.integers(0, 255, (size, cfg.resolution, cfg.resolution, 3), dtype=np.uint8)
-    batch = Processor(cfg, norm).observations(frames, frames, [INSTRUCTION] * size, [FORMULA] * size,
-                                              rng.normal(size=(size, 7)), rng.integers(0, 300, size),
-                                              [warehouse] * size)  # fmt: skip
+    batch = Processor(cfg, norm).observations(
+        frames,
+        frames,
+        [INSTRUCTION] * size,
+        [FORMULA] * size,
+        rng.normal(size=(size, 7)),
+        rng.integers(0, 300, size),
+        [warehouse] * size,
+    )
     batch["actions"] = torch.randn(size, cfg.chunk, 3)
     return batch
 
 
-def _train_rate(policy: Policy, batch: dict, steps: int, precision: str, forward: Callable | None = None,
-                warmup: int = 1) -> float:  # fmt: skip
+def _train_rate(
+    policy: Policy, batch: dict, steps: int, precision: str, forward: Callable | None = None, warmup: int = 1
+) -> float:
     """Samples per second of forward (autocast at ``precision``; ``forward``: the policy's, or a compiled one) +
     backward + AdamW step, after ``warmup`` untimed steps."""
     optimizer = torch.optim.AdamW(policy.parameters(), lr=1e-4)
@@ -87,8 +94,14 @@ def _compiled_rate(policy: Policy, batch: dict, steps: int, backend: str) -> tup
     return rate, total - steps * len(batch["actions"]) / rate
 
 
-def bench_policy(cfg: PolicyConfig, warehouse: Warehouse, batch_size: int = 32, steps: int = 10,
-                 seed: int = 0, compile_backend: str = "inductor") -> dict[str, float]:  # fmt: skip
+def bench_policy(
+    cfg: PolicyConfig,
+    warehouse: Warehouse,
+    batch_size: int = 32,
+    steps: int = 10,
+    seed: int = 0,
+    compile_backend: str = "inductor",
+) -> dict[str, float]:
     """Training throughput in fp32, with bf16 autocast, with the vision tokens cached and compiled by
     ``compile_backend``, and sampling latency at batch 1 and 64."""
     torch.manual_seed(seed)

@@ -46,8 +46,9 @@ def stage_throughput(shards: Sequence[Shard], workers: int, runner: str = "proce
         return rows / (time.perf_counter() - start), rows
 
 
-def closed_loop_steps(xml: str, starts: np.ndarray, sim_config: SimConfig, resolution: int, queries: int = 3,
-                      chunk: int = 40) -> float:  # fmt: skip
+def closed_loop_steps(
+    xml: str, starts: np.ndarray, sim_config: SimConfig, resolution: int, queries: int = 3, chunk: int = 40
+) -> float:
     """Simulator steps per second for len(starts) rollouts, rendering both cameras at every query."""
     sim = BatchSimulator(xml, sim_config, resolution=resolution)
     sim.reset(starts, seeds=list(range(len(starts))))

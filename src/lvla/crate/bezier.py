@@ -35,8 +35,9 @@ def derivative_matrix(d: int, order: int, duration: float) -> np.ndarray:
 @cache
 def bernstein_gram(n: int) -> np.ndarray:
     """Ḡ_ij = ∫_0^1 β_{i,n} β_{j,n} du = C(n,i) C(n,j) / (C(2n, i+j) (2n+1))."""
-    out = np.array([[comb(n, i) * comb(n, j) / (comb(2 * n, i + j) * (2 * n + 1)) for j in range(n + 1)]
-                    for i in range(n + 1)])  # fmt: skip
+    out = np.array(
+        [[comb(n, i) * comb(n, j) / (comb(2 * n, i + j) * (2 * n + 1)) for j in range(n + 1)] for i in range(n + 1)]
+    )
     out.setflags(write=False)
     return out
 

@@ -19,9 +19,13 @@ def instance_for(warehouse: Any, task: Any) -> Instance:
     """The problem instance of one NL task in one warehouse (:mod:`lvla.scenes` objects)."""
     workspace = np.array([warehouse.workspace_lo, warehouse.workspace_hi], dtype=float)
     return Instance(
-        warehouse.env_id, task.task_id, workspace, warehouse.obstacle_boxes, warehouse.start_box,
+        warehouse.env_id,
+        task.task_id,
+        workspace,
+        warehouse.obstacle_boxes,
+        warehouse.start_box,
         warehouse.target_boxes[list(task.target_ids)],
-    )  # fmt: skip
+    )
 
 
 def plan_and_check(item: tuple[Instance, CrateConfig, int]) -> tuple[list[Trajectory], dict[str, int]]:

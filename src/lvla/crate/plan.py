@@ -50,9 +50,13 @@ class CrateConfig:
     def from_params(cls, crate: Any, rate_hz: float) -> CrateConfig:
         """From the ``crate`` params section and the sample rate (``max_trajectories_per_task`` per instance)."""
         names = [f.name for f in fields(cls) if f.name not in ("rate_hz", "max_trajectories", "qp", "duration_range")]
-        return cls(**{n: getattr(crate, n) for n in names}, duration_range=tuple(crate.duration_range),
-                   rate_hz=rate_hz, max_trajectories=crate.max_trajectories_per_task,
-                   qp=QPConfig.from_params(crate))  # fmt: skip
+        return cls(
+            **{n: getattr(crate, n) for n in names},
+            duration_range=tuple(crate.duration_range),
+            rate_hz=rate_hz,
+            max_trajectories=crate.max_trajectories_per_task,
+            qp=QPConfig.from_params(crate),
+        )
 
 
 def inner_box(target: np.ndarray) -> np.ndarray:
@@ -93,7 +97,7 @@ def _corridors(instance: Instance, spec: CrateConfig, counts: Counter) -> list[C
                     spec.clearance,
                     spec.growth_step,
                     spec.max_box_extent,
-                )  # fmt: skip
+                )
             )
         except CorridorError:
             counts["corridors_discarded"] += 1
@@ -143,7 +147,7 @@ def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[lis
                         ctrl,
                         target_times,
                         *sample(ctrl, durations, spec.rate_hz),
-                    )  # fmt: skip
+                    )
                 )
     counts["trajectories_kept"] = len(kept)
     return kept, dict(counts)

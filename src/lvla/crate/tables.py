@@ -87,8 +87,10 @@ def column_arrays(table: pa.Table, name: str) -> list[np.ndarray]:
 
 def trajectories_from_table(table: pa.Table) -> list[Trajectory]:
     """The rows back as :class:`Trajectory` objects (exact round trip)."""
-    cols = {name: column_arrays(table, name) for name in ("time", "position", "velocity", "acceleration",
-                                                           "target_times", "durations", "control_points")}  # fmt: skip
+    cols = {
+        name: column_arrays(table, name)
+        for name in ("time", "position", "velocity", "acceleration", "target_times", "durations", "control_points")
+    }
     scalars = table.select(["env_id", "task_id", "route", "timing", "draw", "seed", "degree"]).to_pydict()
     out = []
     for i in range(table.num_rows):
@@ -108,7 +110,7 @@ def trajectories_from_table(table: pa.Table) -> list[Trajectory]:
                 cols["position"][i],
                 cols["velocity"][i],
                 cols["acceleration"][i],
-            )  # fmt: skip
+            )
         )
     return out
 

@@ -14,9 +14,15 @@ from lvla.curate.groups import candidates, rollout_groups, start_cells
 from lvla.curate.rules import PairRule, SelectionRule, cap_per_group, informative, label, match_pairs
 from lvla.errors import ParamsError
 
-PAPER_COUNTS = {"formula_groups": 1449, "distinct_formulas": 1224, "structures": 87, "satisfying_rollouts": 8886,
-                "satisfying_with_counterexample": 6754, "preference_pairs": 13494,
-                "entries": {"seen": 60, "unseen_parameter": 99, "unseen_structure": 56}}  # fmt: skip
+PAPER_COUNTS = {
+    "formula_groups": 1449,
+    "distinct_formulas": 1224,
+    "structures": 87,
+    "satisfying_rollouts": 8886,
+    "satisfying_with_counterexample": 6754,
+    "preference_pairs": 13494,
+    "entries": {"seen": 60, "unseen_parameter": 99, "unseen_structure": 56},
+}
 
 
 class CurateError(ParamsError):
@@ -41,9 +47,17 @@ class CurateConfig:
     def from_params(cls, curate: Any) -> CurateConfig:
         """From the ``curate`` params section."""
         p = curate.pretrain
-        return cls(tuple(curate.start_cells), curate.min_group_size, SelectionRule.from_params(curate),
-                   PairRule.from_params(curate), curate.window_stride, p.pairs, p.validation_fraction,
-                   p.unseen_parameter_pairs, EntryCounts.from_params(curate.entries))  # fmt: skip
+        return cls(
+            tuple(curate.start_cells),
+            curate.min_group_size,
+            SelectionRule.from_params(curate),
+            PairRule.from_params(curate),
+            curate.window_stride,
+            p.pairs,
+            p.validation_fraction,
+            p.unseen_parameter_pairs,
+            EntryCounts.from_params(curate.entries),
+        )
 
 
 @dataclass
@@ -79,8 +93,11 @@ def curate(
     train_ids = bank.loc[bank["split"] == "train", "formula_id"].to_numpy()
     labelled = label(candidates(robustness, grouped, train_ids), spec.selection)
     combos = informative(labelled, spec.selection)
-    _require(combos, "selection rule F keeps no group-formula combination",
-             "curate.eps_sat / curate.eps_viol / curate.sat_fraction / curate.max_ambiguous_fraction")  # fmt: skip
+    _require(
+        combos,
+        "selection rule F keeps no group-formula combination",
+        "curate.eps_sat / curate.eps_viol / curate.sat_fraction / curate.max_ambiguous_fraction",
+    )
     pairs = match_pairs(labelled, combos, rollouts[["traj_id", "sx", "sy", "sz"]], spec.pairs)
     paired = combos.merge(pairs[["group_id", "formula_id"]].drop_duplicates())
     paired = _require(paired, "pair rule G admits no pair", "curate.max_start_distance")
@@ -91,8 +108,15 @@ def curate(
     groups = _formula_groups(combos, grouped, pairs)
     pairs = _with_ids(pairs.merge(groups[["group_id", "env_id", "task_id"]].drop_duplicates(), on="group_id"))
     unseen_ids = bank.loc[bank["split"] == "unseen_parameter", "formula_id"].to_numpy()
-    pretrain = pretrain_pairs(robustness, train_ids, unseen_ids, spec.pretrain_pairs, spec.validation_fraction,
-                              spec.unseen_parameter_pairs, seed)  # fmt: skip
+    pretrain = pretrain_pairs(
+        robustness,
+        train_ids,
+        unseen_ids,
+        spec.pretrain_pairs,
+        spec.validation_fraction,
+        spec.unseen_parameter_pairs,
+        seed,
+    )
     entries = _entries(robustness, rollouts, bank, groups, start_regions, spec, seed)
     stats = _stats(groups, d_plus, pairs, bank, entries)
     return Curated(groups, d_plus, pairs, pretrain, entries, stats)
@@ -111,8 +135,15 @@ def _with_ids(pairs: pd.DataFrame) -> pd.DataFrame:
     return pairs.assign(pair_id=np.arange(len(pairs), dtype=np.int32))
 
 
-def _entries(robustness: pd.DataFrame, rollouts: pd.DataFrame, bank: pd.DataFrame, groups: pd.DataFrame,
-             start_regions: dict[int, np.ndarray], spec: CurateConfig, seed: int) -> pd.DataFrame:  # fmt: skip
+def _entries(
+    robustness: pd.DataFrame,
+    rollouts: pd.DataFrame,
+    bank: pd.DataFrame,
+    groups: pd.DataFrame,
+    start_regions: dict[int, np.ndarray],
+    spec: CurateConfig,
+    seed: int,
+) -> pd.DataFrame:
     counts = spec.entries
     feasible = usable(task_feasibility(robustness, rollouts), counts.max_sat_fraction)
     try:
@@ -123,8 +154,9 @@ def _entries(robustness: pd.DataFrame, rollouts: pd.DataFrame, bank: pd.DataFram
     return entries.assign(entry_id=np.arange(len(entries), dtype=np.int32), initial_states=states, seed=seeds)
 
 
-def _stats(groups: pd.DataFrame, d_plus: pd.DataFrame, pairs: pd.DataFrame, bank: pd.DataFrame,
-           entries: pd.DataFrame) -> dict:  # fmt: skip
+def _stats(
+    groups: pd.DataFrame, d_plus: pd.DataFrame, pairs: pd.DataFrame, bank: pd.DataFrame, entries: pd.DataFrame
+) -> dict:
     structures = bank.set_index("formula_id").loc[groups["formula_id"].unique(), "structure_id"].nunique()
     ours = {
         "formula_groups": len(groups),

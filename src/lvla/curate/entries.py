@@ -90,11 +90,19 @@ def choose_entries(
     seen = with_bank.merge(seen_combos[["env_id", "task_id", "formula_id"]].drop_duplicates())
     plan = [
         ("seen", seen[seen["split"] == "train"], "formula_id", counts.seen),
-        ("unseen_parameter", with_bank[with_bank["split"] == "unseen_parameter"], "structure_id",
-         counts.unseen_parameter),
-        ("unseen_structure", with_bank[with_bank["split"] == "unseen_structure"], "formula_id",
-         counts.unseen_structure),
-    ]  # fmt: skip
+        (
+            "unseen_parameter",
+            with_bank[with_bank["split"] == "unseen_parameter"],
+            "structure_id",
+            counts.unseen_parameter,
+        ),
+        (
+            "unseen_structure",
+            with_bank[with_bank["split"] == "unseen_structure"],
+            "formula_id",
+            counts.unseen_structure,
+        ),
+    ]
     out = []
     for split, pool, key, count in plan:
         chosen = round_robin(pool, key, count, seed, f"curate/entries/{split}")

@@ -45,8 +45,10 @@ class SelectionRule:
     @classmethod
     def from_params(cls, curate: Any) -> SelectionRule:
         """From the ``curate`` params section."""
-        return cls(**{f.name: getattr(curate, f.name) for f in fields(cls) if f.name != "sat_fraction"},
-                   sat_fraction=tuple(curate.sat_fraction))  # fmt: skip
+        return cls(
+            **{f.name: getattr(curate, f.name) for f in fields(cls) if f.name != "sat_fraction"},
+            sat_fraction=tuple(curate.sat_fraction),
+        )
 
 
 @dataclass(frozen=True)

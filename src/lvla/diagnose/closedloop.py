@@ -21,8 +21,9 @@ from lvla.scenes.model import Warehouse
 from lvla.stl.robustness import robustness
 
 
-def rollouts(policy, processor, xml: str, warehouse: Warehouse, entries: list[Entry], s: EvalConfig,
-             noise_scale: float = 1.0) -> list[dict]:  # fmt: skip
+def rollouts(
+    policy, processor, xml: str, warehouse: Warehouse, entries: list[Entry], s: EvalConfig, noise_scale: float = 1.0
+) -> list[dict]:
     """One raw record per (entry, start) of one warehouse: ids, targets, formula, trajectory (H+1, 3), commands
     (H+1, 3), collision flags (H,), the geom kinds hit per step, the query steps and their chunks (Q, K, 3)."""
     sim = TracingSimulator(xml, s.sim, resolution=s.resolution)
@@ -31,12 +32,23 @@ def rollouts(policy, processor, xml: str, warehouse: Warehouse, entries: list[En
     trajectories, commands = sim.trajectory(), sim.command_array()
     sim.close()
     steps = np.asarray([q for q, _ in queries])
-    return [{"entry_id": e.entry_id, "split": e.split, "start": i, "task_id": e.task_id, "targets": e.targets,
-             "formula": e.formula,
-             "trajectory": trajectories[b], "commands": commands[b],
-             "collisions": np.asarray(sim.collisions[b], dtype=bool), "touched": sim.touched[b],
-             "query_steps": steps, "chunks": np.stack([c[b] for _, c in queries])}
-            for b, (e, i) in enumerate(flatten_entries(entries))]  # fmt: skip
+    return [
+        {
+            "entry_id": e.entry_id,
+            "split": e.split,
+            "start": i,
+            "task_id": e.task_id,
+            "targets": e.targets,
+            "formula": e.formula,
+            "trajectory": trajectories[b],
+            "commands": commands[b],
+            "collisions": np.asarray(sim.collisions[b], dtype=bool),
+            "touched": sim.touched[b],
+            "query_steps": steps,
+            "chunks": np.stack([c[b] for _, c in queries]),
+        }
+        for b, (e, i) in enumerate(flatten_entries(entries))
+    ]
 
 
 def _rho(record: dict, signals: tuple[str, ...]) -> float:
@@ -44,18 +56,27 @@ def _rho(record: dict, signals: tuple[str, ...]) -> float:
     return float(robustness([record["formula"]], record["trajectory"][None], signals)[0, 0])
 
 
-def closed_loop(policy, processor, inputs: Inputs, per_env: dict[int, list[Entry]], cfg: DiagnoseConfig,
-                variant: Variant | None = None) -> list[dict]:  # fmt: skip
+def closed_loop(
+    policy,
+    processor,
+    inputs: Inputs,
+    per_env: dict[int, list[Entry]],
+    cfg: DiagnoseConfig,
+    variant: Variant | None = None,
+) -> list[dict]:
     """Every rollout of ``per_env``'s entries under ``variant``, warehouse by warehouse, each record with its
     ``env_id``, task ``family`` and ``rho`` of its own formula (default variant: the eval itself)."""
     variant = variant or Variant()
     s = variant.settings(cfg.eval, policy.cfg.chunk)
     out = []
     for env in progress(sorted(per_env), f"closed loop {variant.name}", len(per_env)):
-        records = rollouts(policy, processor, inputs.mjcf[env], inputs.scenes.warehouses[env], per_env[env], s,
-                           variant.noise_scale)  # fmt: skip
-        out += [r | {"env_id": env, "family": inputs.family(env, r["task_id"]), "rho": _rho(r, cfg.signals)}
-                for r in records]  # fmt: skip
+        records = rollouts(
+            policy, processor, inputs.mjcf[env], inputs.scenes.warehouses[env], per_env[env], s, variant.noise_scale
+        )
+        out += [
+            r | {"env_id": env, "family": inputs.family(env, r["task_id"]), "rho": _rho(r, cfg.signals)}
+            for r in records
+        ]
     return out
 
 
@@ -67,6 +88,8 @@ def eval_match(records: list[dict], rollouts_table) -> dict:
     if not shared:
         return {"rollouts": 0}
     delta = max(float(np.abs(r["trajectory"] - np.asarray(e["trajectory"])).max()) for r, e in shared)
-    differ = sum(ordered_visits(r["trajectory"], r["targets"]) != e["nl_task"] or bool(r["collisions"].any())
-                 != e["collision"] for r, e in shared)  # fmt: skip
+    differ = sum(
+        ordered_visits(r["trajectory"], r["targets"]) != e["nl_task"] or bool(r["collisions"].any()) != e["collision"]
+        for r, e in shared
+    )
     return {"rollouts": len(shared), "max_abs_trajectory_difference_m": delta, "outcomes_differing": differ}

@@ -53,11 +53,13 @@ def solve_statuses(instances: Sequence[Instance], spec: CrateConfig, seed: int) 
             kept += len(plan_and_check((instance, spec, seed))[0])
     solved = [r for r in log if r.status == "solved"]
     return {
-        "instances": len(instances), "trajectories": kept, "solves": len(log),
+        "instances": len(instances),
+        "trajectories": kept,
+        "solves": len(log),
         "by_status": dict(Counter(r.status for r in log).most_common()),
         "median_active": float(np.median([r.active for r in solved])) if solved else 0.0,
         "max_stationarity": max((r.stationarity for r in solved), default=0.0),
-    }  # fmt: skip
+    }
 
 
 def compare(a: dict[int, np.ndarray], b: dict[int, np.ndarray]) -> dict:
@@ -65,27 +67,37 @@ def compare(a: dict[int, np.ndarray], b: dict[int, np.ndarray]) -> dict:
     more than each of :data:`THRESHOLDS_M`, the median and the largest difference."""
     if a.keys() != b.keys():
         only = sorted(a.keys() ^ b.keys())
-        raise ArtifactError(f"the two crate outputs hold different trajectories ({len(only)} ids in one only, e.g. "
-                            f"{only[:5]}); compare outputs of the same params")  # fmt: skip
+        raise ArtifactError(
+            f"the two crate outputs hold different trajectories ({len(only)} ids in one only, e.g. "
+            f"{only[:5]}); compare outputs of the same params"
+        )
     shapes = [k for k in a if a[k].shape != b[k].shape]
     if shapes:
-        raise ArtifactError(f"trajectories {shapes[:5]} have different lengths in the two outputs: compare outputs "
-                            "of the same params")  # fmt: skip
+        raise ArtifactError(
+            f"trajectories {shapes[:5]} have different lengths in the two outputs: compare outputs of the same params"
+        )
     diff = np.array([float(np.abs(a[k] - b[k]).max()) if a[k].size else 0.0 for k in sorted(a)])
-    return {"trajectories": len(diff), "max_m": float(diff.max()) if len(diff) else 0.0,
-            "median_m": float(np.median(diff)) if len(diff) else 0.0,
-            "differing_by_more_than": {f"{t:g}": int((diff > t).sum()) for t in THRESHOLDS_M}}  # fmt: skip
+    return {
+        "trajectories": len(diff),
+        "max_m": float(diff.max()) if len(diff) else 0.0,
+        "median_m": float(np.median(diff)) if len(diff) else 0.0,
+        "differing_by_more_than": {f"{t:g}": int((diff > t).sum()) for t in THRESHOLDS_M},
+    }
 
 
 def status_lines(r: dict) -> list[str]:
-    lines = [f"crate QPs: {r['solves']} axis solves over {r['instances']} instances, {r['trajectories']} trajectories "
-             f"kept; solved ones: median {r['median_active']:.0f} active constraints, largest KKT stationarity "
-             f"residual {r['max_stationarity']:.1e} (relative)"]  # fmt: skip
+    lines = [
+        f"crate QPs: {r['solves']} axis solves over {r['instances']} instances, {r['trajectories']} trajectories "
+        f"kept; solved ones: median {r['median_active']:.0f} active constraints, largest KKT stationarity "
+        f"residual {r['max_stationarity']:.1e} (relative)"
+    ]
     lines += [f"  {n:6d} ({100 * n / max(r['solves'], 1):5.1f} %)  {key}" for key, n in r["by_status"].items()]
     return lines
 
 
 def compare_lines(r: dict) -> list[str]:
     over = ", ".join(f"> {t} m: {n}" for t, n in r["differing_by_more_than"].items())
-    return [f"crate outputs compared: {r['trajectories']} trajectories; max |Δ position| {r['max_m']:.3g} m, "
-            f"median {r['median_m']:.3g} m; trajectories differing {over}"]  # fmt: skip
+    return [
+        f"crate outputs compared: {r['trajectories']} trajectories; max |Δ position| {r['max_m']:.3g} m, "
+        f"median {r['median_m']:.3g} m; trajectories differing {over}"
+    ]

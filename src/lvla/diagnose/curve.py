@@ -41,8 +41,13 @@ def curve_metrics(summary: dict) -> dict[str, float]:
     return out
 
 
-def curve(snapshots: list[Path], load: Callable[[Path], tuple], evaluate: Callable[..., dict],
-          tracker: Tracker, on_row: Callable[[int, dict], None] | None = None) -> dict[int, dict]:  # fmt: skip
+def curve(
+    snapshots: list[Path],
+    load: Callable[[Path], tuple],
+    evaluate: Callable[..., dict],
+    tracker: Tracker,
+    on_row: Callable[[int, dict], None] | None = None,
+) -> dict[int, dict]:
     """{step: summary by family} for every snapshot; ``load(path)`` gives (policy, processor, raw checkpoint),
     ``evaluate(policy, processor)`` the summary; each is logged at its step (and shown by ``on_row``)."""
     out: dict[int, dict] = {}

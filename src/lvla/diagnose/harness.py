@@ -41,14 +41,21 @@ def replay(xml: str, demos: list[Demo], s: EvalConfig, seeds: list[int]) -> list
     for b, (d, episode) in enumerate(zip(demos, episodes, strict=True)):
         flags = np.asarray(sim.collisions[b], dtype=bool)
         first = int(np.argmax(flags)) if flags.any() else -1
-        records.append({
-            "traj_id": d.traj_id, "env_id": d.env_id, "task_id": d.task_id, "family": d.family,
-            "nl_task": ordered_visits(trajectories[b], d.targets), "collision": bool(flags.any()),
-            "first_collision": first, "hit": list(sim.touched[b][first]) if first >= 0 else [],
-            "demo_nl_task": ordered_visits(episode, d.targets),
-            "max_tracking_error": float(np.abs(trajectories[b] - episode).max()),
-            "visit_depths": visit_depths(episode, d.targets),
-        })  # fmt: skip
+        records.append(
+            {
+                "traj_id": d.traj_id,
+                "env_id": d.env_id,
+                "task_id": d.task_id,
+                "family": d.family,
+                "nl_task": ordered_visits(trajectories[b], d.targets),
+                "collision": bool(flags.any()),
+                "first_collision": first,
+                "hit": list(sim.touched[b][first]) if first >= 0 else [],
+                "demo_nl_task": ordered_visits(episode, d.targets),
+                "max_tracking_error": float(np.abs(trajectories[b] - episode).max()),
+                "visit_depths": visit_depths(episode, d.targets),
+            }
+        )
     return records
 
 

@@ -117,6 +117,8 @@ def load_for_diagnosis(checkpoint: Path, stage: str, signals: tuple[str, ...], r
     torch.set_num_threads(1)
     policy, normalizer, state = load_policy(checkpoint, stage)
     if policy.cfg.resolution != resolution:
-        raise ArtifactError(f"{checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
-                            f"{resolution}; rerun `dvc repro {stage}`")  # fmt: skip
+        raise ArtifactError(
+            f"{checkpoint} was trained at {policy.cfg.resolution} px but render.resolution is "
+            f"{resolution}; rerun `dvc repro {stage}`"
+        )
     return policy.eval(), Processor(policy.cfg, normalizer, signals), state

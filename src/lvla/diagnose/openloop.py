@@ -74,8 +74,9 @@ def frame_errors(pred: np.ndarray, keys: np.ndarray, demos: Demonstrations, meta
     k), demo_enters, pred_enters, pred_min_dist (the next target), phase."""
     ks = list(chunk_indices(pred.shape[1]))
     routes = task_routes(meta)
-    out: dict[str, list] = {k: [] for k in ("err", "hold", "path_own", "path_task", "demo_enters", "pred_enters",
-                                            "pred_min_dist", "phase")}  # fmt: skip
+    out: dict[str, list] = {
+        k: [] for k in ("err", "hold", "path_own", "path_task", "demo_enters", "pred_enters", "pred_min_dist", "phase")
+    }
     visits = {t: visit_steps(d.position, d.targets) for t, d in meta.items()}
     for p, (t, s) in zip(pred, keys, strict=True):
         d, t, s = meta[int(t)], int(t), int(s)
@@ -111,8 +112,15 @@ def summarize(e: dict, ks: Sequence[int], mask: np.ndarray) -> dict:
     return out
 
 
-def openloop(policy, processor, demos: Demonstrations, meta: dict[int, Demo], keys: np.ndarray,
-             formulas: Sequence[str] | None, seed: int) -> dict:  # fmt: skip
+def openloop(
+    policy,
+    processor,
+    demos: Demonstrations,
+    meta: dict[int, Demo],
+    keys: np.ndarray,
+    formulas: Sequence[str] | None,
+    seed: int,
+) -> dict:
     """Chunk errors, path errors, next-target entries and the noise spread, per phase, on frames ``keys``."""
     pred = sample_chunks(policy, processor, demos, keys, formulas, seed, draw=0)
     again = sample_chunks(policy, processor, demos, keys, formulas, seed, draw=1)

@@ -44,9 +44,12 @@ def demo_reference(demos: dict[int, Demo], episode_steps: int, rate_hz: float) -
         mean = float(np.linalg.norm(np.diff(episode, axis=0), axis=1).mean() * rate_hz)
         speed.setdefault(d.family, []).append(mean)
         speed["all"].append(mean)
-    return {"longest": longest, "speed_bins": {f: np.mean(v, axis=0).round(3).tolist() for f, v in bins.items()},
-            "first_visit_step": {f: stats(v, 1) for f, v in first.items()},
-            "mean_cmd_speed": {f: stats(v, 3) for f, v in speed.items()}}  # fmt: skip
+    return {
+        "longest": longest,
+        "speed_bins": {f: np.mean(v, axis=0).round(3).tolist() for f, v in bins.items()},
+        "first_visit_step": {f: stats(v, 1) for f, v in first.items()},
+        "mean_cmd_speed": {f: stats(v, 3) for f, v in speed.items()},
+    }
 
 
 def analyse(rec: dict, longest: int, rate_hz: float) -> dict:
@@ -59,20 +62,31 @@ def analyse(rec: dict, longest: int, rate_hz: float) -> dict:
     cmd_speed = np.linalg.norm(np.diff(rec["commands"], axis=0), axis=1) * rate_hz
     after = cmd_speed[longest - 1 :]
     return {
-        "env_id": rec["env_id"], "entry_id": rec["entry_id"], "start": rec["start"], "split": rec["split"],
-        "task_id": rec["task_id"], "family": rec["family"], "n_targets": len(targets),
-        "nl_task": len(visits) == len(targets), "stl_sat": rec["rho"] >= 0.0, "stages_done": len(visits),
+        "env_id": rec["env_id"],
+        "entry_id": rec["entry_id"],
+        "start": rec["start"],
+        "split": rec["split"],
+        "task_id": rec["task_id"],
+        "family": rec["family"],
+        "n_targets": len(targets),
+        "nl_task": len(visits) == len(targets),
+        "stl_sat": rec["rho"] >= 0.0,
+        "stages_done": len(visits),
         "visit_steps": visits,
         "first_target_reached": bool((d_first == 0).any()),
-        "first_target_min_dist": float(d_first.min()), "first_target_min_step": int(d_first.argmin()),
-        "collision": first >= 0, "first_collision": first,
+        "first_target_min_dist": float(d_first.min()),
+        "first_target_min_step": int(d_first.argmin()),
+        "collision": first >= 0,
+        "first_collision": first,
         "first_hit": list(rec["touched"][first]) if first >= 0 else [],
         "stage_at_collision": int(sum(v <= first for v in visits)) if first >= 0 else -1,
         "z_at_collision": float(traj[first + 1, 2]) if first >= 0 else float("nan"),
         "mean_speed": float(np.linalg.norm(np.diff(traj, axis=0), axis=1).mean() * rate_hz),
-        "mean_cmd_speed": float(cmd_speed.mean()), "cmd_speed_bins": speed_bins(rec["commands"], rate_hz).tolist(),
-        "cmd_speed_after_demo_end": float(after.mean()) if len(after) else float("nan"), "demo_longest": longest,
-    }  # fmt: skip
+        "mean_cmd_speed": float(cmd_speed.mean()),
+        "cmd_speed_bins": speed_bins(rec["commands"], rate_hz).tolist(),
+        "cmd_speed_after_demo_end": float(after.mean()) if len(after) else float("nan"),
+        "demo_longest": longest,
+    }
 
 
 def block(rows: list[dict]) -> dict:
@@ -82,12 +96,18 @@ def block(rows: list[dict]) -> dict:
     k = max(r["n_targets"] for r in rows)
     hit = [r for r in rows if r["collision"]]
     out = {
-        "rollouts": len(rows), "nl_task": pct(r["nl_task"] for r in rows), "stl_sat": pct(r["stl_sat"] for r in rows),
+        "rollouts": len(rows),
+        "nl_task": pct(r["nl_task"] for r in rows),
+        "stl_sat": pct(r["stl_sat"] for r in rows),
         "first_target_reach": pct(r["first_target_reached"] for r in rows),
         "collision": pct(r["collision"] for r in rows),
         **{f"stage_{j + 1}": pct(r["stages_done"] > j for r in rows if r["n_targets"] > j) for j in range(k)},
-        **{f"stage_{j + 1}_given_{j}": pct(r["stages_done"] > j for r in rows if r["n_targets"] > j
-                                           and r["stages_done"] >= j) for j in range(1, k)},
+        **{
+            f"stage_{j + 1}_given_{j}": pct(
+                r["stages_done"] > j for r in rows if r["n_targets"] > j and r["stages_done"] >= j
+            )
+            for j in range(1, k)
+        },
         "first_target_min_dist_m": stats((r["first_target_min_dist"] for r in rows), 3),
         "first_target_min_step": stats((r["first_target_min_step"] for r in rows), 1),
         "first_visit_step": stats((r["visit_steps"][0] for r in rows if r["visit_steps"]), 1),
@@ -100,7 +120,7 @@ def block(rows: list[dict]) -> dict:
         "mean_cmd_speed_mps": stats((r["mean_cmd_speed"] for r in rows), 3),
         "cmd_speed_after_demo_end_mps": stats((r["cmd_speed_after_demo_end"] for r in rows), 3),
         "cmd_speed_bins_mps": np.mean([r["cmd_speed_bins"] for r in rows], axis=0).round(3).tolist(),
-    }  # fmt: skip
+    }
     return out
 
 

@@ -60,15 +60,24 @@ def _nearer(pred: np.ndarray, base: np.ndarray, firsts: list[np.ndarray | None],
     return pct(box_distance(p, box) < box_distance(b, box) for p, b, box in pairs)
 
 
-def probe(policy, processor, demos: Demonstrations, meta: dict[int, Demo], scenes: Scenes, keys: np.ndarray,
-          formulas: Sequence[str] | None, seed: int) -> dict:  # fmt: skip
+def probe(
+    policy,
+    processor,
+    demos: Demonstrations,
+    meta: dict[int, Demo],
+    scenes: Scenes,
+    keys: np.ndarray,
+    formulas: Sequence[str] | None,
+    seed: int,
+) -> dict:
     """Mean |Δ chunk| at the last reported k for each intervention of the module docstring, and the noise spread."""
     rng = np.random.default_rng(derive_seed(seed, "diagnose", "probe"))
     info = [meta[int(t)] for t in keys[:, 0]]
     k = chunk_indices(policy.cfg.chunk)[-1]
 
-    def run(subset: np.ndarray | None = None, draw: int = 0, given: Sequence[str] | None = None,
-            **overrides) -> np.ndarray:  # fmt: skip
+    def run(
+        subset: np.ndarray | None = None, draw: int = 0, given: Sequence[str] | None = None, **overrides
+    ) -> np.ndarray:
         idx = np.arange(len(keys)) if subset is None else subset
         f = [(given or formulas)[i] for i in idx] if formulas else None
         return sample_chunks(policy, processor, demos, keys[idx], f, seed, draw, **overrides)
@@ -99,21 +108,29 @@ def probe(policy, processor, demos: Demonstrations, meta: dict[int, Demo], scene
     pred = run(instructions=[scenes.task(d.env_id, t).instruction for d, t in zip(info, new, strict=True)])
     out["swap_instruction"] = _shift(pred, base, k, noise)
     out["swap_instruction"]["ends_nearer_new_first_target"] = _nearer(pred, base, _firsts(scenes, info, new), k)
-    pick = np.array([i for i, d in enumerate(info) if d.family in PARTNER
-                     and _family_task(scenes, d.env_id, PARTNER[d.family]) is not None], dtype=np.int64)  # fmt: skip
+    pick = np.array(
+        [
+            i
+            for i, d in enumerate(info)
+            if d.family in PARTNER and _family_task(scenes, d.env_id, PARTNER[d.family]) is not None
+        ],
+        dtype=np.int64,
+    )
     if len(pick):
         sub = [info[i] for i in pick]
         partner = [_family_task(scenes, d.env_id, PARTNER[d.family]) for d in sub]
         pred = run(pick, instructions=[scenes.task(d.env_id, t).instruction for d, t in zip(sub, partner, strict=True)])
         noise_sub = float(np.linalg.norm(again[pick] - base[pick], axis=-1)[:, k].mean())
         out["reach_two_reverse_two"] = _shift(pred, base[pick], k, noise_sub) | {
-            "ends_nearer_new_first_target": _nearer(pred, base[pick], _firsts(scenes, sub, partner), k)}  # fmt: skip
+            "ends_nearer_new_first_target": _nearer(pred, base[pick], _firsts(scenes, sub, partner), k)
+        }
     out["swap_formula"] = _swap_formula(run, base, formulas, k, noise, rng)
     return out
 
 
-def _swap_formula(run, base: np.ndarray, formulas: Sequence[str] | None, k: int, noise: float | None,
-                  rng: np.random.Generator) -> dict:  # fmt: skip
+def _swap_formula(
+    run, base: np.ndarray, formulas: Sequence[str] | None, k: int, noise: float | None, rng: np.random.Generator
+) -> dict:
     """Each frame given another frame's φ (one that differs from its own): does the chunk read the formula?"""
     distinct = sorted(set(formulas or ()))
     if len(distinct) < 2:

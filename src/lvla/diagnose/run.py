@@ -63,11 +63,21 @@ def _frames(paths: DiagnosePaths, params: Any, inputs: Inputs, policy) -> tuple:
     """(demonstrations with frames, candidate frame keys, formula per trajectory or None)."""
     from lvla.train.data import read_demonstrations
 
-    demos = read_demonstrations(paths.trajectories, paths.envs, paths.tasks, paths.bank, paths.frames,
-                                params.render.resolution, policy.cfg.chunk, params.monitor.episode_steps)  # fmt: skip
+    demos = read_demonstrations(
+        paths.trajectories,
+        paths.envs,
+        paths.tasks,
+        paths.bank,
+        paths.frames,
+        params.render.resolution,
+        policy.cfg.chunk,
+        params.monitor.episode_steps,
+    )
     formula_of = None if policy.cfg.spec_input == "none" else formulas_by_trajectory(paths.demos, paths.bank)
-    keys = np.array([k for k in sorted(demos.frame_index) if k[0] in inputs.demos
-                     and (formula_of is None or k[0] in formula_of)], dtype=np.int64).reshape(-1, 2)  # fmt: skip
+    keys = np.array(
+        [k for k in sorted(demos.frame_index) if k[0] in inputs.demos and (formula_of is None or k[0] in formula_of)],
+        dtype=np.int64,
+    ).reshape(-1, 2)
     return demos, keys, formula_of
 
 
@@ -75,8 +85,15 @@ def _formulas(formula_of: dict[int, str] | None, keys: np.ndarray) -> list[str] 
     return None if formula_of is None else [formula_of[int(t)] for t in keys[:, 0]]
 
 
-def diagnose_policy(method: str, checkpoint: Path, paths: DiagnosePaths, params: Any, options: Options | None = None,
-                    out: Path | None = None, echo: Callable[[str], None] = print) -> dict:  # fmt: skip
+def diagnose_policy(
+    method: str,
+    checkpoint: Path,
+    paths: DiagnosePaths,
+    params: Any,
+    options: Options | None = None,
+    out: Path | None = None,
+    echo: Callable[[str], None] = print,
+) -> dict:
     """Run the chosen diagnostics of one checkpoint; print, write JSON to ``out``, return everything."""
     options = options or Options()
     cfg = DiagnoseConfig.from_params(params)
@@ -115,19 +132,33 @@ def diagnose_policy(method: str, checkpoint: Path, paths: DiagnosePaths, params:
         if "probe" in options.parts:
             allowed = {t: d for t, d in inputs.demos.items() if formula_of is None or t in formula_of}
             tau0 = tau0_keys(demos, allowed, options.probe_per_task, seed)
-            part("probe", lambda: probe(policy, processor, demos, inputs.demos, inputs.scenes, tau0,
-                                        _formulas(formula_of, tau0), seed), printout.probe_lines)  # fmt: skip
+            part(
+                "probe",
+                lambda: probe(
+                    policy, processor, demos, inputs.demos, inputs.scenes, tau0, _formulas(formula_of, tau0), seed
+                ),
+                printout.probe_lines,
+            )
     per_env = entry_subset(inputs, options.entries, options.split)
     reference = demo_reference(inputs.demos, cfg.eval.episode_steps, cfg.eval.sim.rate_hz)
     if "closed" in options.parts:
-        part("closedloop", lambda: _closed(policy, processor, inputs, per_env, cfg, reference, paths, out),
-             lambda c: [*printout.closed_lines(c["summary"]), printout.match_line(c["eval_match"])])  # fmt: skip
+        part(
+            "closedloop",
+            lambda: _closed(policy, processor, inputs, per_env, cfg, reference, paths, out),
+            lambda c: [*printout.closed_lines(c["summary"]), printout.match_line(c["eval_match"])],
+        )
     if options.variants:
 
         def variants() -> dict:
-            return {v.name: {"variant": asdict(v), "summary": outcomes(
-                closed_loop(policy, processor, inputs, per_env, cfg, v), reference, cfg.eval.sim.rate_hz)[1]}
-                for v in options.variants}  # fmt: skip
+            return {
+                v.name: {
+                    "variant": asdict(v),
+                    "summary": outcomes(
+                        closed_loop(policy, processor, inputs, per_env, cfg, v), reference, cfg.eval.sim.rate_hz
+                    )[1],
+                }
+                for v in options.variants
+            }
 
         def lines(vs: dict) -> list[str]:
             return [line for name, v in vs.items() for line in printout.closed_lines(v["summary"], name)]
@@ -137,8 +168,16 @@ def diagnose_policy(method: str, checkpoint: Path, paths: DiagnosePaths, params:
     return result
 
 
-def _closed(policy, processor, inputs: Inputs, per_env: dict, cfg: DiagnoseConfig, reference: dict,
-            paths: DiagnosePaths, out: Path | None) -> dict:  # fmt: skip
+def _closed(
+    policy,
+    processor,
+    inputs: Inputs,
+    per_env: dict,
+    cfg: DiagnoseConfig,
+    reference: dict,
+    paths: DiagnosePaths,
+    out: Path | None,
+) -> dict:
     """The eval's closed loop, its rows (written to ``closedloop_rows``), summary and the match with eval@<method>."""
     records = closed_loop(policy, processor, inputs, per_env, cfg)
     rows, summary = outcomes(records, reference, cfg.eval.sim.rate_hz)
@@ -154,9 +193,17 @@ def _closed(policy, processor, inputs: Inputs, per_env: dict, cfg: DiagnoseConfi
     return {"entries": sum(len(es) for es in per_env.values()), "summary": summary, "eval_match": match}
 
 
-def diagnose_curve(method: str, snapshots: list[Path], paths: DiagnosePaths, params: Any, tracker: Tracker,
-                   entries: int | None = None, out: Path | None = None,
-                   echo: Callable[[str], None] = print, split: str | None = None) -> dict:  # fmt: skip
+def diagnose_curve(
+    method: str,
+    snapshots: list[Path],
+    paths: DiagnosePaths,
+    params: Any,
+    tracker: Tracker,
+    entries: int | None = None,
+    out: Path | None = None,
+    echo: Callable[[str], None] = print,
+    split: str | None = None,
+) -> dict:
     """The closed-loop summary of every snapshot on the same ``entries`` of ``split`` (None: all), logged at its
     step."""
     cfg = DiagnoseConfig.from_params(params)

@@ -30,10 +30,16 @@ def key_noise(seed: int, keys: np.ndarray, chunk: int, draw: int = 0) -> torch.T
     return torch.stack(out) if out else torch.zeros(0, chunk, 3)
 
 
-def frame_batch(processor, demos: Demonstrations, keys: np.ndarray, formulas: Sequence[str] | None,
-                ego_rows: np.ndarray | None = None, room_rows: np.ndarray | None = None,
-                instructions: Sequence[str] | None = None,
-                warehouses: Sequence[Warehouse] | None = None) -> tuple[dict, np.ndarray]:  # fmt: skip
+def frame_batch(
+    processor,
+    demos: Demonstrations,
+    keys: np.ndarray,
+    formulas: Sequence[str] | None,
+    ego_rows: np.ndarray | None = None,
+    room_rows: np.ndarray | None = None,
+    instructions: Sequence[str] | None = None,
+    warehouses: Sequence[Warehouse] | None = None,
+) -> tuple[dict, np.ndarray]:
     """(the policy's batch, the raw states (N, 7)) for frames ``keys`` (N, 2); a given override replaces the ego
     or room frames (rows of ``demos.ego`` / ``demos.room``), the instructions or the warehouses."""
     traj, steps = keys[:, 0], keys[:, 1]
@@ -47,9 +53,17 @@ def frame_batch(processor, demos: Demonstrations, keys: np.ndarray, formulas: Se
     return processor.observations(ego, room, instructions, formulas, states, steps, warehouses), states
 
 
-def sample_chunks(policy, processor, demos: Demonstrations, keys: np.ndarray,
-                  formulas: Sequence[str] | None, seed: int, draw: int = 0, noise_scale: float = 1.0,
-                  **overrides) -> np.ndarray:  # fmt: skip
+def sample_chunks(
+    policy,
+    processor,
+    demos: Demonstrations,
+    keys: np.ndarray,
+    formulas: Sequence[str] | None,
+    seed: int,
+    draw: int = 0,
+    noise_scale: float = 1.0,
+    **overrides,
+) -> np.ndarray:
     """(N, K, 3) chunks in metres for frames ``keys``; ``overrides`` (per-frame arrays or lists) as in
     :func:`frame_batch`. The noise of a frame does not depend on the overrides or on the batch it is in."""
     keys = np.asarray(keys, dtype=np.int64).reshape(-1, 2)

@@ -36,8 +36,13 @@ def standardised_rms(chunks: np.ndarray, origins: np.ndarray, normalizer: Normal
     return np.sqrt((z**2).mean(axis=(1, 2)))
 
 
-def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequence[int]], position_at, chunk_at,
-               normalizer: Normalizer) -> dict[str, np.ndarray]:  # fmt: skip
+def pair_scale(
+    pairs: Iterable[tuple[int, int]],
+    flight_steps: Mapping[int, Sequence[int]],
+    position_at,
+    chunk_at,
+    normalizer: Normalizer,
+) -> dict[str, np.ndarray]:
     """Per (pair, window τ): rms of a⁺ and of a⁻ (both offsets from p⁺_τ, in σ units) and ‖p⁻_τ − p⁺_τ‖ (m).
 
     ``position_at(traj, step)`` (3,) and ``chunk_at(traj, step)`` (K, 3) are the demonstrations' (held past
@@ -49,8 +54,12 @@ def pair_scale(pairs: Iterable[tuple[int, int]], flight_steps: Mapping[int, Sequ
             pos.append(chunk_at(p, step)), neg.append(chunk_at(n, step))
             origin.append(position_at(p, step)), other.append(position_at(n, step)), index.append(i)
     pos, neg, origin, other = (np.asarray(a, dtype=float) for a in (pos, neg, origin, other))
-    return {"rms_pos": standardised_rms(pos, origin, normalizer), "rms_neg": standardised_rms(neg, origin, normalizer),
-            "gap": np.linalg.norm(other - origin, axis=1), "pair": np.asarray(index, dtype=int)}  # fmt: skip
+    return {
+        "rms_pos": standardised_rms(pos, origin, normalizer),
+        "rms_neg": standardised_rms(neg, origin, normalizer),
+        "gap": np.linalg.norm(other - origin, axis=1),
+        "pair": np.asarray(index, dtype=int),
+    }
 
 
 def within_gap(gap: np.ndarray, pair: np.ndarray, max_gap: float) -> np.ndarray:
@@ -73,9 +82,16 @@ def gap_table(scale: Mapping[str, np.ndarray], gaps: Sequence[float]) -> list[di
         near = np.unique(scale["pair"][scale["gap"] <= g])
         neg = scale["rms_neg"][keep]
         pairs = len(near) / len(np.unique(scale["pair"]))
-        rows.append({"window_gap": g, "windows_kept": float(keep.mean()), "pairs_within": pairs,
-                     "neg_q50": float(np.median(neg)), "neg_q99": float(np.quantile(neg, 0.99)),
-                     "neg_beyond_5_sigma": float((neg > 5).mean())})  # fmt: skip
+        rows.append(
+            {
+                "window_gap": g,
+                "windows_kept": float(keep.mean()),
+                "pairs_within": pairs,
+                "neg_q50": float(np.median(neg)),
+                "neg_q99": float(np.quantile(neg, 0.99)),
+                "neg_beyond_5_sigma": float((neg > 5).mean()),
+            }
+        )
     return rows
 
 
@@ -132,8 +148,11 @@ def quantiles(values: np.ndarray) -> dict[str, float]:
 def d_plus_samples(rows: Iterable[Mapping], offset_at) -> list[Sample]:
     """One sample per D⁺ row and window start; its context is one comparable group at one step (the same start
     neighbourhood, task and time: what the policy is shown)."""
-    return [((int(r["group_id"]), int(s)), int(r["formula_id"]), offset_at(int(r["traj_id"]), int(s)))
-            for r in rows for s in r["window_starts"]]  # fmt: skip
+    return [
+        ((int(r["group_id"]), int(s)), int(r["formula_id"]), offset_at(int(r["traj_id"]), int(s)))
+        for r in rows
+        for s in r["window_starts"]
+    ]
 
 
 def at_step(samples: Sequence[Sample], step: int) -> list[Sample]:
@@ -149,9 +168,13 @@ def formula_coverage(d_plus: Sequence[Mapping]) -> dict[str, float]:
     for r in d_plus:
         per_formula.setdefault(int(r["formula_id"]), set()).add(int(r["group_id"]))
     groups = [len(g) for g in per_formula.values()]
-    return {"groups": len({int(r["group_id"]) for r in d_plus}), "formulas": len(per_formula),
-            "combinations": int(sum(groups)), "groups_per_formula_median": float(np.median(groups)) if groups else 0.0,
-            "groups_per_formula_max": int(max(groups, default=0))}  # fmt: skip
+    return {
+        "groups": len({int(r["group_id"]) for r in d_plus}),
+        "formulas": len(per_formula),
+        "combinations": int(sum(groups)),
+        "groups_per_formula_median": float(np.median(groups)) if groups else 0.0,
+        "groups_per_formula_max": int(max(groups, default=0)),
+    }
 
 
 def reversed_fraction(pairs: Sequence[tuple[int, int]]) -> float:
@@ -168,8 +191,15 @@ def _information(samples: Sequence[Sample], seed: int) -> dict:
     return {"samples": len(samples), "contexts": contexts, "formula_r2": r2, "shuffled_r2": shuffled}
 
 
-def supervision(pairs: Sequence[tuple[int, int]], d_plus: Sequence[Mapping], positions: Mapping[int, np.ndarray],
-                stride: int, chunk: int, normalizer: Normalizer, seed: int) -> dict:  # fmt: skip
+def supervision(
+    pairs: Sequence[tuple[int, int]],
+    d_plus: Sequence[Mapping],
+    positions: Mapping[int, np.ndarray],
+    stride: int,
+    chunk: int,
+    normalizer: Normalizer,
+    seed: int,
+) -> dict:
     """Both measurements on the curated data: pair scale over every (pair, flight step at ``stride``), and the
     formula's R² in D⁺ beside its shuffled baseline."""
     from lvla.sim.episode import held
@@ -196,19 +226,24 @@ def supervision_lines(s: dict) -> list[str]:
     """The printout of :func:`supervision`."""
     q = lambda d: f"median {d['q50']:.2f}, q90 {d['q90']:.2f}, q99 {d['q99']:.2f}, max {d['max']:.2f}"  # noqa: E731
     d = s["d_plus"]
-    return [f"preference pairs P: {s['pairs']} pairs, {s['windows']} (pair, window) chunks",
-            f"  reversed under another formula (b ≻ a | φ' beside a ≻ b | φ): {100 * s['reversed']:.1f}% of pairs",
-            f"  a⁺ rms (σ units, offset from p⁺_τ): {q(s['rms_pos'])}",
-            f"  a⁻ rms (σ units, offset from p⁺_τ): {q(s['rms_neg'])}; beyond 5σ: {100 * s['neg_beyond_5_sigma']:.1f}%",
-            f"  ‖p⁻_τ − p⁺_τ‖ (m): {q(s['gap'])}",
-            *(f"  window_gap {r['window_gap']:g} m: {100 * r['windows_kept']:.1f}% of windows kept, "
-              f"{100 * r['pairs_within']:.1f}% of pairs with one within; a⁻ rms median {r['neg_q50']:.2f}, "
-              f"q99 {r['neg_q99']:.2f}, beyond 5σ {100 * r['neg_beyond_5_sigma']:.1f}%" for r in s["by_window_gap"]),
-            f"D⁺: {d['samples']} (rollout, formula, window) samples, {d['contexts']} contexts with ≥ 2 formulas",
-            f"  formula R² of the chunk labels: {d['formula_r2']:.3f} (formulas shuffled within contexts: "
-            f"{d['shuffled_r2']:.3f})",
-            f"  at τ = 0 only ({d['tau0']['samples']} samples, {d['tau0']['contexts']} contexts): "
-            f"{d['tau0']['formula_r2']:.3f} (shuffled: {d['tau0']['shuffled_r2']:.3f})",
-            f"  φ-contrast: {d['groups']} comparable groups, {d['formulas']} formulas, {d['combinations']} (group, φ) "
-            f"combinations; groups per formula median {d['groups_per_formula_median']:g}, "
-            f"max {d['groups_per_formula_max']}"]  # fmt: skip
+    return [
+        f"preference pairs P: {s['pairs']} pairs, {s['windows']} (pair, window) chunks",
+        f"  reversed under another formula (b ≻ a | φ' beside a ≻ b | φ): {100 * s['reversed']:.1f}% of pairs",
+        f"  a⁺ rms (σ units, offset from p⁺_τ): {q(s['rms_pos'])}",
+        f"  a⁻ rms (σ units, offset from p⁺_τ): {q(s['rms_neg'])}; beyond 5σ: {100 * s['neg_beyond_5_sigma']:.1f}%",
+        f"  ‖p⁻_τ − p⁺_τ‖ (m): {q(s['gap'])}",
+        *(
+            f"  window_gap {r['window_gap']:g} m: {100 * r['windows_kept']:.1f}% of windows kept, "
+            f"{100 * r['pairs_within']:.1f}% of pairs with one within; a⁻ rms median {r['neg_q50']:.2f}, "
+            f"q99 {r['neg_q99']:.2f}, beyond 5σ {100 * r['neg_beyond_5_sigma']:.1f}%"
+            for r in s["by_window_gap"]
+        ),
+        f"D⁺: {d['samples']} (rollout, formula, window) samples, {d['contexts']} contexts with ≥ 2 formulas",
+        f"  formula R² of the chunk labels: {d['formula_r2']:.3f} (formulas shuffled within contexts: "
+        f"{d['shuffled_r2']:.3f})",
+        f"  at τ = 0 only ({d['tau0']['samples']} samples, {d['tau0']['contexts']} contexts): "
+        f"{d['tau0']['formula_r2']:.3f} (shuffled: {d['tau0']['shuffled_r2']:.3f})",
+        f"  φ-contrast: {d['groups']} comparable groups, {d['formulas']} formulas, {d['combinations']} (group, φ) "
+        f"combinations; groups per formula median {d['groups_per_formula_median']:g}, "
+        f"max {d['groups_per_formula_max']}",
+    ]

@@ -30,7 +30,15 @@ def read_entries(entries: Path, scenes: Scenes, bank: Path) -> dict[int, list[En
         task, warehouse = scenes.task(row["env_id"], row["task_id"]), scenes.warehouses[row["env_id"]]
         targets = np.array([[warehouse.targets[i].lo, warehouse.targets[i].hi] for i in task.target_ids])
         starts = np.asarray(row["initial_states"], dtype=float)
-        entry = Entry(row["entry_id"], row["split"], row["task_id"], texts[row["formula_id"]], task.instruction,
-                      targets, starts, start_seeds(row["seed"], len(starts)))  # fmt: skip
+        entry = Entry(
+            row["entry_id"],
+            row["split"],
+            row["task_id"],
+            texts[row["formula_id"]],
+            task.instruction,
+            targets,
+            starts,
+            start_seeds(row["seed"], len(starts)),
+        )
         per_env.setdefault(row["env_id"], []).append(entry)
     return per_env

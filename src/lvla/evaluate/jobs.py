@@ -36,5 +36,6 @@ def run_job(job: WarehouseJob) -> list[dict]:
     policy, normalizer, _ = load_policy(job.checkpoint, job.stage)
     processor = Processor(policy.cfg, normalizer, job.signals)
     with torch.no_grad():
-        return rollout_warehouse(policy, processor, job.xml, job.warehouse, list(job.entries), job.settings,
-                                 job.signals)  # fmt: skip
+        return rollout_warehouse(
+            policy, processor, job.xml, job.warehouse, list(job.entries), job.settings, job.signals
+        )

@@ -59,8 +59,12 @@ def summarize(rollouts: pd.DataFrame, seed: int, resamples: int, level: float) -
     """Per split: rates in percent with bootstrap CIs at ``level``, ρ mean ± std and ρ_min, and the count."""
     out = {}
     for split, rows in rollouts.groupby("split", sort=True):
-        entry = {"rollouts": int(len(rows)), "rho_mean": float(rows.rho.mean()), "rho_std": float(rows.rho.std(ddof=0)),
-                 "rho_min": float(rows.rho.min())}  # fmt: skip
+        entry = {
+            "rollouts": int(len(rows)),
+            "rho_mean": float(rows.rho.mean()),
+            "rho_std": float(rows.rho.std(ddof=0)),
+            "rho_min": float(rows.rho.min()),
+        }
         for i, rate in enumerate(RATES):
             values = rows[rate].astype(float).to_numpy()
             lo, hi = bootstrap_ci(values, seed + i, resamples, level)
@@ -102,7 +106,10 @@ def conditioning(own: pd.DataFrame, swapped: pd.DataFrame, seed: int, resamples:
         other = swapped[swapped.split == split]
         values = other.stl_sat.astype(float).to_numpy()
         lo, hi = bootstrap_ci(values, seed, resamples, level)
-        out[str(split)] = {"stl_sat": 100 * float(rows.stl_sat.mean()), "swapped_stl_sat": 100 * float(values.mean()),
-                           "swapped_stl_sat_ci": [100 * lo, 100 * hi],
-                           "gap": paired_difference(rows, other, seed, "stl_sat", resamples, level)}  # fmt: skip
+        out[str(split)] = {
+            "stl_sat": 100 * float(rows.stl_sat.mean()),
+            "swapped_stl_sat": 100 * float(values.mean()),
+            "swapped_stl_sat_ci": [100 * lo, 100 * hi],
+            "gap": paired_difference(rows, other, seed, "stl_sat", resamples, level),
+        }
     return out

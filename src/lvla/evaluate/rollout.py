@@ -38,8 +38,12 @@ class EvalConfig:
     def from_params(cls, params: Any) -> EvalConfig:
         """Episodes of ``monitor.episode_steps`` samples (the monitor's episodes), the ``sim`` simulator at
         ``rate_hz``, frames at ``render.resolution`` (what the policy was trained on)."""
-        return cls(params.monitor.episode_steps - 1, params.eval.actions_per_query, params.render.resolution,
-                   SimConfig.from_params(params.sim, params.rate_hz))  # fmt: skip
+        return cls(
+            params.monitor.episode_steps - 1,
+            params.eval.actions_per_query,
+            params.render.resolution,
+            SimConfig.from_params(params.sim, params.rate_hz),
+        )
 
 
 @dataclass(frozen=True)
@@ -72,8 +76,15 @@ def flatten_entries(entries: list[Entry]) -> list[tuple[Entry, int]]:
     return [(e, i) for e in entries for i in range(len(e.starts))]
 
 
-def fly(policy: Policy, processor: Processor, sim: BatchSimulator, warehouse: Warehouse, entries: list[Entry],
-        s: EvalConfig, noise_scale: float = 1.0) -> list[tuple[int, np.ndarray]]:  # fmt: skip
+def fly(
+    policy: Policy,
+    processor: Processor,
+    sim: BatchSimulator,
+    warehouse: Warehouse,
+    entries: list[Entry],
+    s: EvalConfig,
+    noise_scale: float = 1.0,
+) -> list[tuple[int, np.ndarray]]:
     """The closed loop: reset ``sim`` to every entry's starts and seeds, query the policy on the latest observation,
     execute the first ``actions_per_query`` actions of its chunk, until ``episode_steps`` steps have run.
 
@@ -90,8 +101,9 @@ def fly(policy: Policy, processor: Processor, sim: BatchSimulator, warehouse: Wa
     while done < s.episode_steps:
         obs = sim.observe()
         states = _states(sim)
-        batch = processor.observations(obs["ego"], obs["room"], instructions, formulas, states,
-                                       np.full(len(flat), done), [warehouse] * len(flat))  # fmt: skip
+        batch = processor.observations(
+            obs["ego"], obs["room"], instructions, formulas, states, np.full(len(flat), done), [warehouse] * len(flat)
+        )
         noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators])
         if noise_scale != 1.0:
             noise = noise * noise_scale
@@ -103,8 +115,15 @@ def fly(policy: Policy, processor: Processor, sim: BatchSimulator, warehouse: Wa
     return queries
 
 
-def rollout_warehouse(policy: Policy, processor: Processor, xml: str, warehouse: Warehouse, entries: list[Entry],
-                      s: EvalConfig, signals: tuple[str, ...]) -> list[dict]:  # fmt: skip
+def rollout_warehouse(
+    policy: Policy,
+    processor: Processor,
+    xml: str,
+    warehouse: Warehouse,
+    entries: list[Entry],
+    s: EvalConfig,
+    signals: tuple[str, ...],
+) -> list[dict]:
     """One record per rollout: ids, ρ, STL satisfied, NL task success, collision, safe, trajectory."""
     sim = BatchSimulator(xml, s.sim, resolution=s.resolution)
     fly(policy, processor, sim, warehouse, entries, s)
@@ -118,6 +137,16 @@ def _record(entry: Entry, start: int, trajectory: np.ndarray, collisions: list[b
     rho = float(robustness([entry.formula], trajectory[None], signals)[0, 0])
     task = ordered_visits(trajectory, entry.targets)
     collided = bool(any(collisions))
-    return {"entry_id": entry.entry_id, "split": entry.split, "start": start, "seed": int(entry.seeds[start]),
-            "rho": rho, "stl_sat": rho >= 0.0, "nl_task": task, "collision": collided, "safe": task and not collided,
-            "first_collision": int(np.argmax(collisions)) if collided else -1, "trajectory": trajectory}  # fmt: skip
+    return {
+        "entry_id": entry.entry_id,
+        "split": entry.split,
+        "start": start,
+        "seed": int(entry.seeds[start]),
+        "rho": rho,
+        "stl_sat": rho >= 0.0,
+        "nl_task": task,
+        "collision": collided,
+        "safe": task and not collided,
+        "first_collision": int(np.argmax(collisions)) if collided else -1,
+        "trajectory": trajectory,
+    }

@@ -10,13 +10,20 @@ import pandas as pd
 import pyarrow as pa
 
 ROLLOUTS_SCHEMA = pa.schema(
-    [pa.field("entry_id", pa.int32(), nullable=False), pa.field("split", pa.string(), nullable=False),
-     pa.field("start", pa.int16(), nullable=False), pa.field("seed", pa.uint64(), nullable=False),
-     pa.field("rho", pa.float64(), nullable=False), pa.field("stl_sat", pa.bool_(), nullable=False),
-     pa.field("nl_task", pa.bool_(), nullable=False), pa.field("collision", pa.bool_(), nullable=False),
-     pa.field("safe", pa.bool_(), nullable=False), pa.field("first_collision", pa.int32(), nullable=False),
-     pa.field("trajectory", pa.list_(pa.list_(pa.float64(), 3)), nullable=False)]
-)  # fmt: skip
+    [
+        pa.field("entry_id", pa.int32(), nullable=False),
+        pa.field("split", pa.string(), nullable=False),
+        pa.field("start", pa.int16(), nullable=False),
+        pa.field("seed", pa.uint64(), nullable=False),
+        pa.field("rho", pa.float64(), nullable=False),
+        pa.field("stl_sat", pa.bool_(), nullable=False),
+        pa.field("nl_task", pa.bool_(), nullable=False),
+        pa.field("collision", pa.bool_(), nullable=False),
+        pa.field("safe", pa.bool_(), nullable=False),
+        pa.field("first_collision", pa.int32(), nullable=False),
+        pa.field("trajectory", pa.list_(pa.list_(pa.float64(), 3)), nullable=False),
+    ]
+)
 
 
 def rollouts_table(records: Sequence[dict]) -> pa.Table:

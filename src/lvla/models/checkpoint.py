@@ -39,8 +39,9 @@ def save_policy(path: Path | str, policy: Policy, normalizer: Normalizer, extra:
     return save_weights(path, policy.state_dict(), policy.cfg, normalizer, extra)
 
 
-def save_weights(path: Path | str, weights: dict[str, Any], cfg: PolicyConfig, normalizer: Normalizer,
-                 extra: dict | None = None) -> Path:  # fmt: skip
+def save_weights(
+    path: Path | str, weights: dict[str, Any], cfg: PolicyConfig, normalizer: Normalizer, extra: dict | None = None
+) -> Path:
     """As :func:`save_policy`, from a state dict (e.g. averaged weights the model does not hold)."""
     weights = {k: v.detach().cpu() for k, v in weights.items()}
     state = {"weights": weights, "config": asdict(cfg), "normalization": normalizer.to_dict()}

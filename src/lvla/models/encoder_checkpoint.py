@@ -33,8 +33,10 @@ def load_encoder(
     saved = dict(state["config"])
     names = {f.name for f in fields(EncoderConfig)}
     if set(saved) != names:
-        raise CheckpointMismatch(f"{path}: checkpoint config keys {sorted(saved)} are not EncoderConfig's "
-                                 f"{sorted(names)}; rerun `dvc repro {STAGE}`")  # fmt: skip
+        raise CheckpointMismatch(
+            f"{path}: checkpoint config keys {sorted(saved)} are not EncoderConfig's "
+            f"{sorted(names)}; rerun `dvc repro {STAGE}`"
+        )
     if expected_cfg is not None:
         wanted = asdict(expected_cfg)
         diff = [f"{k} (checkpoint {saved[k]}, params {wanted[k]})" for k in sorted(names) if saved[k] != wanted[k]]

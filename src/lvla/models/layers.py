@@ -82,8 +82,9 @@ def sinusoidal(t: torch.Tensor, width: int, max_period: float = 1000.0) -> torch
 class _Stream(nn.Module):
     """The weights of one token type in one layer: attention projections and an MLP."""
 
-    def __init__(self, width: int, heads: int, head_dim: int, mlp_ratio: int, rank: int, alpha: float,
-                 cond_width: int | None) -> None:  # fmt: skip
+    def __init__(
+        self, width: int, heads: int, head_dim: int, mlp_ratio: int, rank: int, alpha: float, cond_width: int | None
+    ) -> None:
         super().__init__()
         inner = heads * head_dim
         self.qkv = LoRALinear(width, 3 * inner, rank, alpha)
@@ -114,8 +115,18 @@ class _Stream(nn.Module):
 class JointLayer(nn.Module):
     """One layer of the prefix transformer and the action expert, sharing one block-masked attention."""
 
-    def __init__(self, prefix_width: int, expert_width: int, heads: int, head_dim: int, mlp_ratio: int,
-                 prefix_rank: int, prefix_alpha: float, expert_rank: int, expert_alpha: float) -> None:  # fmt: skip
+    def __init__(
+        self,
+        prefix_width: int,
+        expert_width: int,
+        heads: int,
+        head_dim: int,
+        mlp_ratio: int,
+        prefix_rank: int,
+        prefix_alpha: float,
+        expert_rank: int,
+        expert_alpha: float,
+    ) -> None:
         super().__init__()
         self.prefix = _Stream(prefix_width, heads, head_dim, mlp_ratio, prefix_rank, prefix_alpha, None)
         self.expert = _Stream(expert_width, heads, head_dim, mlp_ratio, expert_rank, expert_alpha, expert_width)

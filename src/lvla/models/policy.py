@@ -67,8 +67,11 @@ class PolicyConfig:
     def from_params(cls, policy: Any, architecture: Any, resolution: int, n_signals: int) -> PolicyConfig:
         """From the ``policy`` and ``encoder.architecture`` sections, ``render.resolution`` and len(``stl.signals``)."""
         names = [f.name for f in fields(cls) if f.name not in ("resolution", "encoder", "vocab_size")]
-        return cls(resolution=resolution, encoder=EncoderConfig.from_params(architecture, n_signals),
-                   **{n: getattr(policy, n) for n in names})  # fmt: skip
+        return cls(
+            resolution=resolution,
+            encoder=EncoderConfig.from_params(architecture, n_signals),
+            **{n: getattr(policy, n) for n in names},
+        )
 
     def __post_init__(self) -> None:
         if self.spec_input not in ("graph", "text", "none"):
@@ -119,13 +122,23 @@ class Policy(nn.Module):
         group = cfg.actions_per_token * ACTION_DIM
         self.action_in = nn.Linear(group, cfg.expert_width)
         self.action_position = nn.Parameter(torch.randn(1, cfg.action_tokens, cfg.expert_width) * 0.02)
-        self.time_mlp = nn.Sequential(nn.Linear(cfg.expert_width, cfg.expert_width), nn.SiLU(),
-                                      nn.Linear(cfg.expert_width, cfg.expert_width))  # fmt: skip
+        self.time_mlp = nn.Sequential(
+            nn.Linear(cfg.expert_width, cfg.expert_width), nn.SiLU(), nn.Linear(cfg.expert_width, cfg.expert_width)
+        )
         self.layers = nn.ModuleList(
-            JointLayer(cfg.width, cfg.expert_width, cfg.heads, cfg.head_dim, cfg.mlp_ratio, cfg.lora_prefix_rank,
-                       cfg.lora_prefix_alpha, cfg.lora_expert_rank, cfg.lora_expert_alpha)
+            JointLayer(
+                cfg.width,
+                cfg.expert_width,
+                cfg.heads,
+                cfg.head_dim,
+                cfg.mlp_ratio,
+                cfg.lora_prefix_rank,
+                cfg.lora_prefix_alpha,
+                cfg.lora_expert_rank,
+                cfg.lora_expert_alpha,
+            )
             for _ in range(cfg.layers)
-        )  # fmt: skip
+        )
         self.action_out = nn.Linear(cfg.expert_width, group)
 
     # -- conditioning -----------------------------------------------------------------------------
@@ -201,8 +214,9 @@ class Policy(nn.Module):
         loss = per_sample.mean() if reduction == "mean" else per_sample
         return loss, {"flow_matching_loss": float(per_sample.mean().detach())}
 
-    def flow_losses(self, batch: dict[str, Any], chunks: Sequence[torch.Tensor], noise: torch.Tensor,
-                    time: torch.Tensor) -> list[torch.Tensor]:  # fmt: skip
+    def flow_losses(
+        self, batch: dict[str, Any], chunks: Sequence[torch.Tensor], noise: torch.Tensor, time: torch.Tensor
+    ) -> list[torch.Tensor]:
         """Per-sample flow-matching losses (B,) of each of ``chunks`` (B, K, 3) in the same contexts, noise and
         times: the prefix is encoded once for all of them (IPO scores a⁺ and a⁻ in one context o⁺)."""
         cache = self.encode_prefix(batch)

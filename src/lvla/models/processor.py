@@ -56,8 +56,12 @@ class Normalizer:
     def fit(cls, offsets: np.ndarray, states: np.ndarray) -> Normalizer:
         """From chunk offsets a_k − p_τ (N, K, 3) and states (N, 7)."""
         offsets, states = np.asarray(offsets, dtype=float), np.asarray(states, dtype=float)
-        return cls(offsets.mean(axis=0), np.maximum(offsets.std(axis=0), cls.STD_FLOOR), states.mean(axis=0),
-                   np.maximum(states.std(axis=0), cls.STD_FLOOR))  # fmt: skip
+        return cls(
+            offsets.mean(axis=0),
+            np.maximum(offsets.std(axis=0), cls.STD_FLOOR),
+            states.mean(axis=0),
+            np.maximum(states.std(axis=0), cls.STD_FLOOR),
+        )
 
     def to_dict(self) -> dict[str, list]:
         return {name: getattr(self, name).tolist() for name in self.FIELDS}
@@ -147,8 +151,13 @@ class Processor:
         text_formulas = formulas if self.cfg.spec_input == "text" else None
         ids, mask = self.tokenizer.encode(instructions, self.cfg.text_tokens, text_formulas)
         features = state_features(states, steps, self.cfg.use_time)
-        batch = {"ego": torch.as_tensor(np.asarray(ego)), "room": torch.as_tensor(np.asarray(room)),
-                 "text_ids": ids, "text_mask": mask, "state": self.normalizer.states(features)}  # fmt: skip
+        batch = {
+            "ego": torch.as_tensor(np.asarray(ego)),
+            "room": torch.as_tensor(np.asarray(room)),
+            "text_ids": ids,
+            "text_mask": mask,
+            "state": self.normalizer.states(features),
+        }
         if self.cfg.scene_input != "none":
             named = instructions if self.cfg.scene_input == "referenced" else None
             batch |= scene_batch([self.scene(w) for w in warehouses], np.asarray(states)[:, :3], named)

@@ -63,17 +63,19 @@ class SceneTokens:
     def of(cls, warehouse: Warehouse, tokenizer: Tokenizer) -> SceneTokens:
         lo, hi = np.asarray(warehouse.workspace_lo), np.asarray(warehouse.workspace_hi)
         words, boxes, phrases = [], [], []
-        for colour, kind, b_lo, b_hi in [*((o.color, o.kind, o.lo, o.hi) for o in warehouse.obstacles),
-                                         ("start", "pad", warehouse.start_lo, warehouse.start_hi)]:  # fmt: skip
+        for colour, kind, b_lo, b_hi in [
+            *((o.color, o.kind, o.lo, o.hi) for o in warehouse.obstacles),
+            ("start", "pad", warehouse.start_lo, warehouse.start_hi),
+        ]:
             words.append([tokenizer.index.get(colour, tokenizer.index["<unk>"]), tokenizer.index[kind]])
             boxes.append([b_lo, b_hi])
             phrases.append(f"{colour} {kind}")
-        return cls(np.asarray(words, dtype=np.int64), np.asarray(boxes, dtype=np.float64), lo, hi - lo,
-                   tuple(phrases))  # fmt: skip
+        return cls(np.asarray(words, dtype=np.int64), np.asarray(boxes, dtype=np.float64), lo, hi - lo, tuple(phrases))
 
 
-def scene_batch(scenes: Sequence[SceneTokens], positions: np.ndarray,
-                instructions: Sequence[str] | None = None) -> dict[str, torch.Tensor]:  # fmt: skip
+def scene_batch(
+    scenes: Sequence[SceneTokens], positions: np.ndarray, instructions: Sequence[str] | None = None
+) -> dict[str, torch.Tensor]:
     """Word ids (B, N, 2), box features (B, N, 12) seen from the drones at ``positions`` (B, 3), the mask of real
     tokens (B, N), right-padded to the largest, and with ``instructions`` each asset's mention rank (B, N)."""
     n = max(len(s.words) for s in scenes)

@@ -53,8 +53,14 @@ class EncoderConfig:
     @classmethod
     def from_params(cls, architecture: Any, n_signals: int) -> EncoderConfig:
         """From the ``encoder.architecture`` params section and the size of ``stl.signals``."""
-        return cls(n_signals, architecture.width, architecture.layers, architecture.out_dim, architecture.time_scale,
-                   architecture.threshold_scale)  # fmt: skip
+        return cls(
+            n_signals,
+            architecture.width,
+            architecture.layers,
+            architecture.out_dim,
+            architecture.time_scale,
+            architecture.threshold_scale,
+        )
 
 
 class STLEncoder(nn.Module):

@@ -19,8 +19,9 @@ TITLE = "Conditioning: STL Sat (%) given the entry's formula vs another formula 
 COLUMNS = ("STL Sat, own φ", "STL Sat, swapped φ", "gap (points)", "CI low", "CI high", "McNemar p")
 
 
-def conditioning_frame(own: Mapping[str, pd.DataFrame], swapped: Mapping[str, pd.DataFrame], seed: int,
-                       resamples: int, level: float) -> pd.DataFrame:  # fmt: skip
+def conditioning_frame(
+    own: Mapping[str, pd.DataFrame], swapped: Mapping[str, pd.DataFrame], seed: int, resamples: int, level: float
+) -> pd.DataFrame:
     """One row per (split, method) of ``own`` (method → rollouts), in split order then method order."""
     per = {m: conditioning(own[m], swapped[m], seed, resamples, level) for m in own}
     rows, index = [], []

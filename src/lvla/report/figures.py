@@ -26,8 +26,9 @@ def ablation_bars(metrics: Mapping, paper: Mapping, path: Path) -> Path:
                 theirs = [paper[key][split][r][k] for r in rows]
                 label = "STL Sat" if metric == "stl_sat" else "NL Task"
                 ax.bar(x + (2 * j - 1.5) * 0.2, ours, 0.2, color=colour, label=f"{label} (ours)")
-                ax.bar(x + (2 * j - 0.5) * 0.2, theirs, 0.2, color="none", ec=colour, hatch="//",
-                       label=f"{label} (paper)")  # fmt: skip
+                ax.bar(
+                    x + (2 * j - 0.5) * 0.2, theirs, 0.2, color="none", ec=colour, hatch="//", label=f"{label} (paper)"
+                )
             ax.set_xticks(x, list(rows), fontsize=8)
             ax.set_ylim(0, 100)
             ax.set_title(f"{title}\n{SPLIT_NAMES[split]}", fontsize=8)
@@ -45,8 +46,9 @@ def rho_histograms(rollouts: Mapping[str, pd.DataFrame], path: Path, bins: int =
     values = np.concatenate([f.rho.to_numpy() for f in rollouts.values()])
     lo, hi = np.percentile(values, [0.5, 99.5]) if len(values) else (-1.0, 1.0)
     edges = np.linspace(min(lo, -0.1), max(hi, 0.1), bins + 1)
-    fig, axes = plt.subplots(len(methods), len(SPLITS), figsize=(10, 1.4 * len(methods) + 0.8), dpi=110,
-                             sharex=True, squeeze=False)  # fmt: skip
+    fig, axes = plt.subplots(
+        len(methods), len(SPLITS), figsize=(10, 1.4 * len(methods) + 0.8), dpi=110, sharex=True, squeeze=False
+    )
     for i, method in enumerate(methods):
         for j, split in enumerate(SPLITS):
             ax, rho = axes[i, j], rollouts[method].query("split == @split").rho.to_numpy()
@@ -78,21 +80,36 @@ def rollouts_figure(examples: Sequence[dict], path: Path) -> Path:
         for (method, runs), colour in zip(ex["paths"].items(), palette, strict=False):
             for k, (trajectory, rho) in enumerate(runs):
                 label = f"{METHOD_NAMES.get(method, method)}" if k == 0 else None
-                ax.plot(trajectory[:, 0], trajectory[:, 1], color=colour, lw=1.0,
-                        ls="-" if rho >= 0 else "--", alpha=0.85, label=label)  # fmt: skip
+                ax.plot(
+                    trajectory[:, 0],
+                    trajectory[:, 1],
+                    color=colour,
+                    lw=1.0,
+                    ls="-" if rho >= 0 else "--",
+                    alpha=0.85,
+                    label=label,
+                )
                 ax.plot(*trajectory[0, :2], "k.", ms=4)
         sat = {m: sum(r >= 0 for _, r in runs) for m, runs in ex["paths"].items()}
         counts = ", ".join(f"{METHOD_NAMES.get(m, m)} {n}/{len(ex['paths'][m])}" for m, n in sat.items())
-        ax.set_title(f"{ax.get_title()}\n{SPLIT_NAMES.get(ex['split'], ex['split'])}: {ex['formula'][:60]}\n"
-                     f"satisfied: {counts}", fontsize=6.5)  # fmt: skip
+        ax.set_title(
+            f"{ax.get_title()}\n{SPLIT_NAMES.get(ex['split'], ex['split'])}: {ex['formula'][:60]}\nsatisfied: {counts}",
+            fontsize=6.5,
+        )
         ax.legend(fontsize=6, loc="lower right")
     fig.suptitle("Closed-loop rollouts, same entry and initial states (solid: ρ ≥ 0, dashed: violated)", fontsize=9)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return save_png(fig, path)
 
 
-def rollout_examples(entries: pd.DataFrame, rollouts: Mapping[str, pd.DataFrame], scenes: Scenes,
-                     texts: Mapping[int, str], methods: Sequence[str], n: int) -> list[dict]:  # fmt: skip
+def rollout_examples(
+    entries: pd.DataFrame,
+    rollouts: Mapping[str, pd.DataFrame],
+    scenes: Scenes,
+    texts: Mapping[int, str],
+    methods: Sequence[str],
+    n: int,
+) -> list[dict]:
     """The ``n`` entries where ``methods[1]`` satisfies most more often than ``methods[0]`` (stable order), as
     :func:`rollouts_figure` examples."""
     first, second = (rollouts[m].groupby("entry_id").stl_sat.mean() for m in methods)
@@ -103,6 +120,13 @@ def rollout_examples(entries: pd.DataFrame, rollouts: Mapping[str, pd.DataFrame]
         for m in methods:
             mine = rollouts[m][rollouts[m].entry_id == entry_id]
             runs[m] = [(np.asarray(t.tolist()), rho) for t, rho in zip(mine.trajectory, mine.rho, strict=True)]
-        out.append({"warehouse": scenes.warehouses[int(row.env_id)], "task": scenes.task(row.env_id, row.task_id),
-                    "formula": texts[int(row.formula_id)], "split": row.split, "paths": runs})  # fmt: skip
+        out.append(
+            {
+                "warehouse": scenes.warehouses[int(row.env_id)],
+                "task": scenes.task(row.env_id, row.task_id),
+                "formula": texts[int(row.formula_id)],
+                "split": row.split,
+                "paths": runs,
+            }
+        )
     return out

@@ -30,14 +30,18 @@ DEFINITIONS = """\
 
 
 def _paired_markdown(paired: Mapping) -> str:
-    lines = ["| comparison | split | STL Sat difference (points) | CI | pairs | only a / only b | exact McNemar p |",
-             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    lines = [
+        "| comparison | split | STL Sat difference (points) | CI | pairs | only a / only b | exact McNemar p |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, per in paired.items():
         for split, d in per.items():
             where = "Seen, entries no sweep chose on" if split == FRESH else SPLIT_NAMES.get(split, split)
-            lines.append(f"| {name.replace('_', ' ')} | {where} | {d['difference']:+.1f} | "
-                         f"[{d['ci'][0]:+.1f}, {d['ci'][1]:+.1f}] | {d['pairs']} | {d['a_only']} / {d['b_only']} | "
-                         f"{d['mcnemar_p']:.3g} |")  # fmt: skip
+            lines.append(
+                f"| {name.replace('_', ' ')} | {where} | {d['difference']:+.1f} | "
+                f"[{d['ci'][0]:+.1f}, {d['ci'][1]:+.1f}] | {d['pairs']} | {d['a_only']} / {d['b_only']} | "
+                f"{d['mcnemar_p']:.3g} |"
+            )
     return "\n".join(lines) + "\n"
 
 
@@ -60,9 +64,18 @@ def _selection_note(selection_entries: int, paired: Mapping) -> str:
     )
 
 
-def report_readme(path: Path, tables: Sequence[Table], tables_folder: Path, metrics: Mapping, paired: Mapping,
-                  conditioning: pd.DataFrame, flight: pd.DataFrame, pictures: Sequence[Path],
-                  confidence: float, selection_entries: int) -> Path:  # fmt: skip
+def report_readme(
+    path: Path,
+    tables: Sequence[Table],
+    tables_folder: Path,
+    metrics: Mapping,
+    paired: Mapping,
+    conditioning: pd.DataFrame,
+    flight: pd.DataFrame,
+    pictures: Sequence[Path],
+    confidence: float,
+    selection_entries: int,
+) -> Path:
     """The README beside the tables and figures; links are relative to its own folder."""
     main = next(t for t in tables if t.name == "table1_main")
     here = Path(path).parent

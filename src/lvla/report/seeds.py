@@ -48,15 +48,19 @@ def paired_markdown(paired: Mapping[str, Mapping[str, Any]], a: str, b: str, met
     mine, theirs = by_seed(a, methods), by_seed(b, methods)
     pairs = {k: (x, theirs[k]) for k, x in mine.items() if k in theirs and f"{x}_vs_{theirs[k]}" in paired}
     if not pairs:
-        raise LvlaError(f"seeds: no comparison {a}_vs_{b} (or of its replicas) in the paired comparisons; add it "
-                        "to report.comparisons and rerun the report")  # fmt: skip
+        raise LvlaError(
+            f"seeds: no comparison {a}_vs_{b} (or of its replicas) in the paired comparisons; add it "
+            "to report.comparisons and rerun the report"
+        )
     splits = [s for s in (*SPLITS, "all") if all(s in paired[f"{x}_vs_{y}"] for x, y in pairs.values())]
     head = ["training seed", *(f"{SPLIT_NAMES.get(s, 'all rollouts')}: difference [CI], p" for s in splits)]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for k, (x, y) in pairs.items():
         per = paired[f"{x}_vs_{y}"]
-        cells = [f"{per[s]['difference']:+.1f} [{per[s]['ci'][0]:+.1f}, {per[s]['ci'][1]:+.1f}], "
-                 f"p {per[s]['mcnemar_p']:.3g}" for s in splits]  # fmt: skip
+        cells = [
+            f"{per[s]['difference']:+.1f} [{per[s]['ci'][0]:+.1f}, {per[s]['ci'][1]:+.1f}], p {per[s]['mcnemar_p']:.3g}"
+            for s in splits
+        ]
         lines.append("| " + " | ".join([f"{k} (`{x}` − `{y}`)", *cells]) + " |")
     spread = [_spread([paired[f"{x}_vs_{y}"][s]["difference"] for x, y in pairs.values()], "+") for s in splits]
     lines.append("| " + " | ".join([f"mean [min, max] of {len(pairs)}", *spread]) + " |")

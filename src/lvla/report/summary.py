@@ -42,8 +42,10 @@ def finding_logic_vla(metrics: Mapping) -> tuple[bool, str]:
             if best == "logic_vla"
             else f"highest is {METHOD_NAMES[best]} at {metrics[best][split]['stl_sat']:.1f}%"
         )
-        parts.append(f"{SPLIT_NAMES[split]}: Logic-VLA {lv['stl_sat']:.1f}% STL Sat ({rank}), "
-                     f"NL task {lv['nl_task']:.1f}% vs base {base['nl_task']:.1f}%")  # fmt: skip
+        parts.append(
+            f"{SPLIT_NAMES[split]}: Logic-VLA {lv['stl_sat']:.1f}% STL Sat ({rank}), "
+            f"NL task {lv['nl_task']:.1f}% vs base {base['nl_task']:.1f}%"
+        )
     return holds, "; ".join(parts)
 
 
@@ -66,17 +68,26 @@ def verdict(metrics: Mapping) -> str:
     lv, lv_text = finding_logic_vla(metrics)
     sm, sm_text = finding_smooth(metrics)
     status = {True: "reproduced", False: "not reproduced"}
-    overall = ("Our run reproduces both of the paper's findings." if lv and sm else
-               "Our run reproduces one of the paper's two findings." if lv or sm else
-               "Our run reproduces neither of the paper's findings.")  # fmt: skip
+    overall = (
+        "Our run reproduces both of the paper's findings."
+        if lv and sm
+        else "Our run reproduces one of the paper's two findings."
+        if lv or sm
+        else "Our run reproduces neither of the paper's findings."
+    )
     low = [SPLIT_NAMES[s] for s in SPLITS if metrics["base"][s]["nl_task"] < MEANINGFUL_TASK]
-    caveat = (f" Caveat: the base policy completes the NL task in under {MEANINGFUL_TASK:.0f}% of rollouts on "
-              f"{', '.join(low)}, so the task-success halves of both findings compare numbers near zero and "
-              "say little; the satisfaction halves stand on their own." if low else "")  # fmt: skip
-    return (f"{overall} (1) *Logic-VLA has the highest STL satisfaction with task success near base* "
-            f"(within {TASK_TOLERANCE:.0f} points) — {status[lv]}. {lv_text}. (2) *Smooth robust semantics trade "
-            f"task success for satisfaction* (STL-SFT → Smooth 1× → Smooth 2×) — {status[sm]}. {sm_text}."
-            + caveat)  # fmt: skip
+    caveat = (
+        f" Caveat: the base policy completes the NL task in under {MEANINGFUL_TASK:.0f}% of rollouts on "
+        f"{', '.join(low)}, so the task-success halves of both findings compare numbers near zero and "
+        "say little; the satisfaction halves stand on their own."
+        if low
+        else ""
+    )
+    return (
+        f"{overall} (1) *Logic-VLA has the highest STL satisfaction with task success near base* "
+        f"(within {TASK_TOLERANCE:.0f} points) — {status[lv]}. {lv_text}. (2) *Smooth robust semantics trade "
+        f"task success for satisfaction* (STL-SFT → Smooth 1× → Smooth 2×) — {status[sm]}. {sm_text}." + caveat
+    )
 
 
 FRESH = "seen_fresh"  # the Seen entries after those that chose the swept settings
@@ -90,8 +101,14 @@ def fresh_seen(rollouts: pd.DataFrame, selection_entries: int) -> pd.DataFrame:
     return seen[seen.entry_id.isin(ids[selection_entries:])]
 
 
-def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequence[tuple[str, str]], seed: int,
-                       resamples: int, level: float, selection_entries: int) -> dict[str, dict]:  # fmt: skip
+def paired_comparisons(
+    rollouts: Mapping[str, pd.DataFrame],
+    comparisons: Sequence[tuple[str, str]],
+    seed: int,
+    resamples: int,
+    level: float,
+    selection_entries: int,
+) -> dict[str, dict]:
     """``a − b`` in STL Sat (points) for each (a, b), overall and per split, on the same (entry, start) rollouts.
 
     Where the Seen split has entries after its first ``selection_entries`` (those the sweeps chose on), the
@@ -103,8 +120,9 @@ def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequen
         pair_seed = derive_seed(seed, "report", "paired", b_name) % 2**32
         per = {"all": paired_difference(a, b, pair_seed, "stl_sat", resamples, level)}
         for split in SPLITS:
-            per[split] = paired_difference(a[a.split == split], b[b.split == split], pair_seed, "stl_sat", resamples,
-                                           level)  # fmt: skip
+            per[split] = paired_difference(
+                a[a.split == split], b[b.split == split], pair_seed, "stl_sat", resamples, level
+            )
         fresh_a, fresh_b = fresh_seen(a, selection_entries), fresh_seen(b, selection_entries)
         if selection_entries > 0 and len(fresh_a):
             per[FRESH] = paired_difference(fresh_a, fresh_b, pair_seed, "stl_sat", resamples, level)
@@ -114,16 +132,21 @@ def paired_comparisons(rollouts: Mapping[str, pd.DataFrame], comparisons: Sequen
 
 def dataset_counts(entries: pd.DataFrame, bank: pd.DataFrame, trajectories: pa.Table, stats: Mapping) -> dict:
     """Our values of the paper's dataset_counts keys (``stats``: the curate stage's ``ours`` counts)."""
-    counts = {"trajectories_D": len(trajectories), "environments": len(set(trajectories.column("env_id").to_pylist())),
-              "nl_tasks": len(set(trajectories.column("task_id").to_pylist())),
-              "structural_templates": bank.structure_id.nunique(),
-              "held_out_structures": bank.query("split == 'unseen_structure'").structure_id.nunique(),
-              "formula_groups": stats["formula_groups"], "distinct_formulas_in_groups": stats["distinct_formulas"],
-              "structures_in_groups": stats["structures"], "satisfying_rollouts_D_plus": stats["satisfying_rollouts"],
-              "satisfying_with_counterexample": stats["satisfying_with_counterexample"],
-              "preference_pairs_P": stats["preference_pairs"],
-              "unseen_structure_formulas": entries.query("split == 'unseen_structure'").formula_id.nunique(),
-              "initial_states_per_entry": int(np.median([len(s) for s in entries.initial_states]))}  # fmt: skip
+    counts = {
+        "trajectories_D": len(trajectories),
+        "environments": len(set(trajectories.column("env_id").to_pylist())),
+        "nl_tasks": len(set(trajectories.column("task_id").to_pylist())),
+        "structural_templates": bank.structure_id.nunique(),
+        "held_out_structures": bank.query("split == 'unseen_structure'").structure_id.nunique(),
+        "formula_groups": stats["formula_groups"],
+        "distinct_formulas_in_groups": stats["distinct_formulas"],
+        "structures_in_groups": stats["structures"],
+        "satisfying_rollouts_D_plus": stats["satisfying_rollouts"],
+        "satisfying_with_counterexample": stats["satisfying_with_counterexample"],
+        "preference_pairs_P": stats["preference_pairs"],
+        "unseen_structure_formulas": entries.query("split == 'unseen_structure'").formula_id.nunique(),
+        "initial_states_per_entry": int(np.median([len(s) for s in entries.initial_states])),
+    }
     for split in SPLITS:
         counts[f"eval_entries_{split}"] = int((entries.split == split).sum())
     return counts

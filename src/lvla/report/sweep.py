@@ -54,13 +54,23 @@ def _overrides(overrides: Mapping[str, Any]) -> str:
 def sweep_markdown(rows: Sequence[SweepRow]) -> str:
     """The table: experiment, overrides, held-out Δ > 0 (%), and the Seen split's STL Sat, NL task, collisions
     and conditioning gap (own φ − swapped φ, points), each with its 95 % interval."""
-    head = ["experiment", "overrides", "held-out Δ > 0 (%)", *(f"Seen {n} (%)" for _, n in RATES),
-            "Seen conditioning gap"]  # fmt: skip
+    head = [
+        "experiment",
+        "overrides",
+        "held-out Δ > 0 (%)",
+        *(f"Seen {n} (%)" for _, n in RATES),
+        "Seen conditioning gap",
+    ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         split = r.eval_metrics[CHOICE_SPLIT]
-        cells = [r.name, _overrides(r.overrides), _held_out(r.train_metrics), *(_rate(split, k) for k, _ in RATES),
-                 _gap(split)]  # fmt: skip
+        cells = [
+            r.name,
+            _overrides(r.overrides),
+            _held_out(r.train_metrics),
+            *(_rate(split, k) for k, _ in RATES),
+            _gap(split),
+        ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

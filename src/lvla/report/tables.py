@@ -20,12 +20,19 @@ from lvla.artifacts import atomic_path
 SPLITS = ("seen", "unseen_parameter", "unseen_structure")
 SPLIT_NAMES = {"seen": "Seen", "unseen_parameter": "Unseen Parameter", "unseen_structure": "Unseen Structure"}
 MAIN_METHODS = ("base", "stl_sft", "smooth_1x", "smooth_2x", "logic_vla")
-METHOD_NAMES = {"base": "π0.5 (base)", "stl_sft": "STL-SFT", "smooth_1x": "Smooth 1×", "smooth_2x": "Smooth 2×",
-                "logic_vla": "Logic-VLA", "sft_random_encoder": "STL-SFT, random encoder",
-                "prompt_sft": "STL-SFT, text prompt", "prompt_logic_vla": "Logic-VLA, text prompt",
-                "action_expert_sft": "STL-SFT, action expert",
-                "action_expert_logic_vla": "Logic-VLA, action expert",
-                "base_scratch": "π0.5 (base), first phase"}  # fmt: skip
+METHOD_NAMES = {
+    "base": "π0.5 (base)",
+    "stl_sft": "STL-SFT",
+    "smooth_1x": "Smooth 1×",
+    "smooth_2x": "Smooth 2×",
+    "logic_vla": "Logic-VLA",
+    "sft_random_encoder": "STL-SFT, random encoder",
+    "prompt_sft": "STL-SFT, text prompt",
+    "prompt_logic_vla": "Logic-VLA, text prompt",
+    "action_expert_sft": "STL-SFT, action expert",
+    "action_expert_logic_vla": "Logic-VLA, action expert",
+    "base_scratch": "π0.5 (base), first phase",
+}
 REPLICA = re.compile(r"^(?P<method>.+)_seed(?P<seed>[0-9]+)$")  # <method>_seed<k>: the method at training seed k
 
 
@@ -39,17 +46,33 @@ def method_name(method: str) -> str:
 
 
 MAIN_COLUMNS = ("stl_sat", "rho_mean", "rho_std", "rho_min", "nl_task")
-COLUMN_NAMES = {"stl_sat": "STL Sat (%)", "rho_mean": "ρ mean", "rho_std": "ρ std", "rho_min": "ρ_min",
-                "nl_task": "NL Task (%)", "collision": "Collision (%)", "safe": "Safe (%)"}  # fmt: skip
+COLUMN_NAMES = {
+    "stl_sat": "STL Sat (%)",
+    "rho_mean": "ρ mean",
+    "rho_std": "ρ std",
+    "rho_min": "ρ_min",
+    "nl_task": "NL Task (%)",
+    "collision": "Collision (%)",
+    "safe": "Safe (%)",
+}
 # Ablations: (results.json key, title, {paper row: our method}), on the Seen and Unseen Parameter splits.
 ABLATIONS = (
-    ("ablation_encoder_init", "Encoder initialisation (STL-SFT)",
-     {"random": "sft_random_encoder", "semantic_pretrain": "stl_sft"}),
-    ("ablation_text_prompt", "Text prompt vs graph encoder (two stages)",
-     {"text_prompt": "prompt_logic_vla", "graph_encoder": "logic_vla"}),
-    ("ablation_conditioning_location", "Conditioning location (two stages)",
-     {"action_expert": "action_expert_logic_vla", "vision_language": "logic_vla"}),
-)  # fmt: skip
+    (
+        "ablation_encoder_init",
+        "Encoder initialisation (STL-SFT)",
+        {"random": "sft_random_encoder", "semantic_pretrain": "stl_sft"},
+    ),
+    (
+        "ablation_text_prompt",
+        "Text prompt vs graph encoder (two stages)",
+        {"text_prompt": "prompt_logic_vla", "graph_encoder": "logic_vla"},
+    ),
+    (
+        "ablation_conditioning_location",
+        "Conditioning location (two stages)",
+        {"action_expert": "action_expert_logic_vla", "vision_language": "logic_vla"},
+    ),
+)
 ABLATION_SPLITS = ("seen", "unseen_parameter")
 
 
@@ -80,8 +103,15 @@ def _require(metrics: Mapping[str, Mapping], method: str, split: str) -> Mapping
     return metrics[method][split]
 
 
-def _split_table(name: str, title: str, metrics: Mapping, paper_splits: Mapping, methods: Sequence[str],
-                 columns: Sequence[str], paper_columns: Sequence[str]) -> Table:  # fmt: skip
+def _split_table(
+    name: str,
+    title: str,
+    metrics: Mapping,
+    paper_splits: Mapping,
+    methods: Sequence[str],
+    columns: Sequence[str],
+    paper_columns: Sequence[str],
+) -> Table:
     rows, paper_rows, index = [], [], []
     for split in SPLITS:
         for method in methods:
@@ -99,15 +129,17 @@ def _split_table(name: str, title: str, metrics: Mapping, paper_splits: Mapping,
 def main_table(metrics: Mapping, paper: Mapping) -> Table:
     """Table I: STL Sat, ρ mean ± std, ρ_min, NL Task per split for the five compared methods."""
     p = paper["main_results"]
-    return _split_table("table1_main", "Table I: main results", metrics, p["splits"], MAIN_METHODS, MAIN_COLUMNS,
-                        p["columns"])  # fmt: skip
+    return _split_table(
+        "table1_main", "Table I: main results", metrics, p["splits"], MAIN_METHODS, MAIN_COLUMNS, p["columns"]
+    )
 
 
 def safety_table(metrics: Mapping, paper: Mapping) -> Table:
     """Collision and safe rates per split (safe: the NL task completed without any collision)."""
     p = paper["safety"]
-    return _split_table("table_safety", "Safety", metrics, p["splits"], MAIN_METHODS, ("collision", "safe"),
-                        p["columns"])  # fmt: skip
+    return _split_table(
+        "table_safety", "Safety", metrics, p["splits"], MAIN_METHODS, ("collision", "safe"), p["columns"]
+    )
 
 
 def ablation_tables(metrics: Mapping, paper: Mapping) -> list[Table]:
@@ -165,9 +197,22 @@ def latex(frame: pd.DataFrame, caption: str) -> str:
     escape = lambda s: str(s).replace("%", r"\%").replace("_", r"\_").replace("×", r"$\times$")  # noqa: E731
     head = " & ".join(escape(c) for c in flat.columns) + r" \\"
     body = [" & ".join(escape(_cell(v)) for v in row) + r" \\" for row in flat.itertuples(index=False)]
-    return "\n".join([r"\begin{table}[t]", r"\centering", rf"\caption{{{escape(caption)}}}",
-                      r"\begin{tabular}{" + "l" * 2 + "r" * (len(flat.columns) - 2) + "}", r"\toprule", head,
-                      r"\midrule", *body, r"\bottomrule", r"\end{tabular}", r"\end{table}", ""])  # fmt: skip
+    return "\n".join(
+        [
+            r"\begin{table}[t]",
+            r"\centering",
+            rf"\caption{{{escape(caption)}}}",
+            r"\begin{tabular}{" + "l" * 2 + "r" * (len(flat.columns) - 2) + "}",
+            r"\toprule",
+            head,
+            r"\midrule",
+            *body,
+            r"\bottomrule",
+            r"\end{tabular}",
+            r"\end{table}",
+            "",
+        ]
+    )
 
 
 def write_text(text: str, path: Path) -> None:
@@ -179,8 +224,10 @@ def write_text(text: str, path: Path) -> None:
 def write_table(table: Table, folder: Path) -> list[Path]:
     """``<name>.{md,tex,csv}`` and ``<name>_vs_paper.{md,tex,csv}`` under ``folder``."""
     written = []
-    versions = (("", table.ours, table.title),
-                ("_vs_paper", table.side_by_side, f"{table.title}: ours, the paper's, difference"))  # fmt: skip
+    versions = (
+        ("", table.ours, table.title),
+        ("_vs_paper", table.side_by_side, f"{table.title}: ours, the paper's, difference"),
+    )
     for suffix, frame, title in versions:
         stem = folder / f"{table.name}{suffix}"
         write_text(f"**{title}**\n\n" + markdown(frame), stem.with_suffix(".md"))

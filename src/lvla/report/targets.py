@@ -94,8 +94,9 @@ def _highest(metrics: Mapping) -> Rule:
     return rule
 
 
-def _rate(metrics: Mapping, method: str, rate: str, ok: Callable[[float, Mapping], bool],
-          against_base: bool = False) -> Rule:  # fmt: skip
+def _rate(
+    metrics: Mapping, method: str, rate: str, ok: Callable[[float, Mapping], bool], against_base: bool = False
+) -> Rule:
     def rule(split: str) -> Check:
         value, base = metrics[method][split][rate], metrics["base"][split][rate]
         shown = f"{value:.1f}; base {base:.1f}" if against_base else f"{value:.1f}"
@@ -108,19 +109,27 @@ def target_rules(metrics: Mapping, paired: Mapping, conditioning: pd.DataFrame) 
     """(target, rule) in the order the report lists them."""
     return [
         (f"base NL task ≥ {BASE_TASK:.0f} %", _rate(metrics, "base", "nl_task", lambda v, _: v >= BASE_TASK)),
-        (f"base collisions ≤ {BASE_COLLISIONS:.0f} %",
-         _rate(metrics, "base", "collision", lambda v, _: v <= BASE_COLLISIONS)),
-        (f"Logic-VLA − STL-SFT STL Sat ≥ +{GAIN_OVER_SFT:.0f}, interval above 0",
-         _gain(paired, "stl_sft", GAIN_OVER_SFT, True)),
+        (
+            f"base collisions ≤ {BASE_COLLISIONS:.0f} %",
+            _rate(metrics, "base", "collision", lambda v, _: v <= BASE_COLLISIONS),
+        ),
+        (
+            f"Logic-VLA − STL-SFT STL Sat ≥ +{GAIN_OVER_SFT:.0f}, interval above 0",
+            _gain(paired, "stl_sft", GAIN_OVER_SFT, True),
+        ),
         (f"Logic-VLA − base STL Sat ≥ +{GAIN_OVER_BASE:.0f}", _gain(paired, "base", GAIN_OVER_BASE, False)),
         ("Logic-VLA the highest STL Sat of the five (Unseen splits)", _highest(metrics)),
-        (f"Logic-VLA NL task ≥ base − {TASK_KEPT:.0f}",
-         _rate(metrics, "logic_vla", "nl_task", lambda v, b: v >= b["nl_task"] - TASK_KEPT, True)),
-        (f"Logic-VLA collisions ≤ base + {COLLISIONS_KEPT:.0f}",
-         _rate(metrics, "logic_vla", "collision", lambda v, b: v <= b["collision"] + COLLISIONS_KEPT, True)),
+        (
+            f"Logic-VLA NL task ≥ base − {TASK_KEPT:.0f}",
+            _rate(metrics, "logic_vla", "nl_task", lambda v, b: v >= b["nl_task"] - TASK_KEPT, True),
+        ),
+        (
+            f"Logic-VLA collisions ≤ base + {COLLISIONS_KEPT:.0f}",
+            _rate(metrics, "logic_vla", "collision", lambda v, b: v <= b["collision"] + COLLISIONS_KEPT, True),
+        ),
         (f"Logic-VLA conditioning gap ≥ +{GAP:.0f}, interval above 0", _gap(conditioning)),
         (f"paired half-width of Logic-VLA − STL-SFT ≤ {HALF_WIDTH:.0f}", _half_width(paired)),
-    ]  # fmt: skip
+    ]
 
 
 def _cell(check: Check) -> str:

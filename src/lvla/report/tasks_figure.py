@@ -67,8 +67,9 @@ def tasks_figure(
     return save_png(fig, path)
 
 
-def warehouse_tasks_figure(warehouse: Warehouse, tasks: Iterable[Task], trajectories: pa.Table, path: Path,
-                           size: int = 384) -> Path:  # fmt: skip
+def warehouse_tasks_figure(
+    warehouse: Warehouse, tasks: Iterable[Task], trajectories: pa.Table, path: Path, size: int = 384
+) -> Path:
     """The figure of ``warehouse``: its tasks among ``tasks``, its demonstrations among ``trajectories``
     (a crate trajectories table), and a room-view frame rendered at ``size`` px from the start centre."""
     from lvla.crate.tables import column_arrays
@@ -76,8 +77,12 @@ def warehouse_tasks_figure(warehouse: Warehouse, tasks: Iterable[Task], trajecto
     from lvla.sim.render import SceneRenderer
 
     paths: dict[int, list[np.ndarray]] = {}
-    for env, task, pos in zip(trajectories.column("env_id").to_pylist(), trajectories.column("task_id").to_pylist(),
-                              column_arrays(trajectories, "position"), strict=True):  # fmt: skip
+    for env, task, pos in zip(
+        trajectories.column("env_id").to_pylist(),
+        trajectories.column("task_id").to_pylist(),
+        column_arrays(trajectories, "position"),
+        strict=True,
+    ):
         if env == warehouse.env_id:
             paths.setdefault(task, []).append(pos)
     with SceneRenderer(complete_mjcf(warehouse), size) as renderer:

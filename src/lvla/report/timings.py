@@ -20,8 +20,9 @@ def latest_stage_times(uri: str, experiment: str, project_root: Path) -> list[tu
     found = client.get_experiment_by_name(experiment)
     if found is None:
         return []
-    runs = client.search_runs([found.experiment_id], "attributes.status = 'FINISHED'", order_by=["start_time DESC"],
-                              max_results=5000)  # fmt: skip
+    runs = client.search_runs(
+        [found.experiment_id], "attributes.status = 'FINISHED'", order_by=["start_time DESC"], max_results=5000
+    )
     latest: dict[str, tuple[str, float, str, str]] = {}
     for run in runs:
         stage = run.data.tags.get(STAGE_TAG)
@@ -35,8 +36,14 @@ def latest_stage_times(uri: str, experiment: str, project_root: Path) -> list[tu
 
 def write_timings(rows: list[tuple[str, float, str, str]], path: Path) -> Path:
     total = sum(r[1] for r in rows)
-    lines = ["# Per-stage wall times", "", "The latest finished MLflow run of every stage (`lvla timings`).", "",
-             "| stage | wall time (s) | started (UTC) | git commit |", "|---|---|---|---|"]  # fmt: skip
+    lines = [
+        "# Per-stage wall times",
+        "",
+        "The latest finished MLflow run of every stage (`lvla timings`).",
+        "",
+        "| stage | wall time (s) | started (UTC) | git commit |",
+        "|---|---|---|---|",
+    ]
     lines += [f"| {s} | {t:.1f} | {when} | `{c}` |" for s, t, when, c in rows]
     lines += ["", f"Total: {total:.0f} s ({total / 60:.1f} min) over {len(rows)} stages.", ""]
     with atomic_path(path) as tmp:

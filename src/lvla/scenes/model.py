@@ -57,8 +57,16 @@ class SceneConfig:
     n_targets: tuple[int, int]  # targets per env, start pad included; fewer than the low end -> redraw
 
     def __post_init__(self) -> None:
-        for name in ("workspace", "n_shelves", "n_crates", "n_pallets", "n_tables", "start_half", "target_half",
-                     "n_targets"):  # fmt: skip
+        for name in (
+            "workspace",
+            "n_shelves",
+            "n_crates",
+            "n_pallets",
+            "n_tables",
+            "start_half",
+            "target_half",
+            "n_targets",
+        ):
             object.__setattr__(self, name, tuple(getattr(self, name)))  # lists from YAML become tuples
 
     @classmethod

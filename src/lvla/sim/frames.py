@@ -45,8 +45,15 @@ class RenderConfig:
         """From the ``render`` section, ``monitor.episode_steps`` (the episode), ``sim.heading_smoothing`` and
         ``rate_hz``."""
         r = params.render
-        return cls(r.resolution, r.stride, r.hover_stride, params.monitor.episode_steps,
-                   params.sim.heading_smoothing, params.rate_hz, r.shard_size)  # fmt: skip
+        return cls(
+            r.resolution,
+            r.stride,
+            r.hover_stride,
+            params.monitor.episode_steps,
+            params.sim.heading_smoothing,
+            params.rate_hz,
+            r.shard_size,
+        )
 
 
 @dataclass(frozen=True)
@@ -62,15 +69,30 @@ class Shard:
     cfg: RenderConfig
 
 
-def make_shards(folder: Path, traj_ids: Sequence[int], env_ids: Sequence[int], positions: Sequence[np.ndarray],
-                models: dict[int, str], cfg: RenderConfig) -> list[Shard]:  # fmt: skip
+def make_shards(
+    folder: Path,
+    traj_ids: Sequence[int],
+    env_ids: Sequence[int],
+    positions: Sequence[np.ndarray],
+    models: dict[int, str],
+    cfg: RenderConfig,
+) -> list[Shard]:
     """The trajectories cut into shards of ``cfg.shard_size`` consecutive ones, each with the models it needs."""
     shards = []
     for index, first in enumerate(range(0, len(traj_ids), cfg.shard_size)):
         part = slice(first, first + cfg.shard_size)
         envs = tuple(env_ids[part])
-        shards.append(Shard(index, shard_path(folder, index), tuple(traj_ids[part]), envs, tuple(positions[part]),
-                            {e: models[e] for e in set(envs)}, cfg))  # fmt: skip
+        shards.append(
+            Shard(
+                index,
+                shard_path(folder, index),
+                tuple(traj_ids[part]),
+                envs,
+                tuple(positions[part]),
+                {e: models[e] for e in set(envs)},
+                cfg,
+            )
+        )
     return shards
 
 

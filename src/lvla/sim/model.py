@@ -44,10 +44,14 @@ def drone_xml() -> str:
     arms, rotors = [], []
     for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
         tip = _f([0.13 * sx, 0.11 * sy, 0.01])
-        arms.append(f'      <geom name="drone_arm_{i}" type="capsule" fromto="0 0 0 {tip}" size="0.012" '
-                    f'rgba="0.2 0.2 0.22 1" {visual}/>')  # fmt: skip
-        rotors.append(f'      <geom name="drone_rotor_{i}" type="cylinder" pos="{tip}" size="0.065 0.004" '
-                      f'rgba="0.75 0.75 0.78 0.8" {visual}/>')  # fmt: skip
+        arms.append(
+            f'      <geom name="drone_arm_{i}" type="capsule" fromto="0 0 0 {tip}" size="0.012" '
+            f'rgba="0.2 0.2 0.22 1" {visual}/>'
+        )
+        rotors.append(
+            f'      <geom name="drone_rotor_{i}" type="cylinder" pos="{tip}" size="0.065 0.004" '
+            f'rgba="0.75 0.75 0.78 0.8" {visual}/>'
+        )
     up = [math.sin(EGO_PITCH), 0.0, math.cos(EGO_PITCH)]  # camera y axis; it looks along -z = forward, down
     return "\n".join(
         [

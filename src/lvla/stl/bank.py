@@ -94,8 +94,14 @@ def build_bank(cfg: BankConfig, seed: int) -> pd.DataFrame:
     return pa.Table.from_pylist(rows, schema=BANK_SCHEMA).to_pandas()
 
 
-def _draw_distinct(structure: Structure, ranges: SamplerRanges, rng: np.random.Generator, taken: set[str],
-                   max_attempts: int, split: str) -> tuple[str, Formula]:  # fmt: skip
+def _draw_distinct(
+    structure: Structure,
+    ranges: SamplerRanges,
+    rng: np.random.Generator,
+    taken: set[str],
+    max_attempts: int,
+    split: str,
+) -> tuple[str, Formula]:
     for _ in range(max_attempts):
         tree = sample_formula(structure, ranges, rng)
         text = to_text(tree)

@@ -51,14 +51,21 @@ _TOKEN = re.compile(
     re.VERBOSE | re.DOTALL,
 )
 _KEYWORDS = {
-    "and": "and", "&": "and",
-    "or": "or", "|": "or",
-    "not": "not", "!": "not",
-    "implies": "implies", "->": "implies",
-    "eventually": "eventually", "F": "eventually",
-    "always": "always", "G": "always",
-    "until": "until", "U": "until",
-}  # fmt: skip
+    "and": "and",
+    "&": "and",
+    "or": "or",
+    "|": "or",
+    "not": "not",
+    "!": "not",
+    "implies": "implies",
+    "->": "implies",
+    "eventually": "eventually",
+    "F": "eventually",
+    "always": "always",
+    "G": "always",
+    "until": "until",
+    "U": "until",
+}
 
 
 class STLSyntaxError(LvlaError, ValueError):

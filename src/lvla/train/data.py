@@ -91,8 +91,14 @@ class Demonstrations:
         rows = np.array([self.frame_index[(int(t), int(s))] for t, s in zip(traj_ids, steps, strict=True)])
         return self.ego[rows], self.room[rows], self.states[rows]
 
-    def observed(self, processor: Processor, traj_ids: Sequence[int], steps: Sequence[int],
-                 formulas: Sequence[str] | None, shift: np.ndarray | None = None) -> dict:  # fmt: skip
+    def observed(
+        self,
+        processor: Processor,
+        traj_ids: Sequence[int],
+        steps: Sequence[int],
+        formulas: Sequence[str] | None,
+        shift: np.ndarray | None = None,
+    ) -> dict:
         """The policy's batch (before actions) for (traj_id, step) pairs, conditioned on ``formulas``; ``shift``
         (B, 3) displaces the observed positions (the frames stay as rendered)."""
         ego, room, states = self.observations(traj_ids, steps)
@@ -152,8 +158,16 @@ def pair_windows(pos_steps: Sequence[int], n_windows: int, generator: torch.Gene
     return sorted(steps[int(i)] for i in picks)
 
 
-def read_demonstrations(trajectories: Path, envs: Path, tasks: Path, bank: Path, frames: Path, resolution: int,
-                        chunk: int, episode_steps: int) -> Demonstrations:  # fmt: skip
+def read_demonstrations(
+    trajectories: Path,
+    envs: Path,
+    tasks: Path,
+    bank: Path,
+    frames: Path,
+    resolution: int,
+    chunk: int,
+    episode_steps: int,
+) -> Demonstrations:
     """D with its rendered observations, every trajectory's warehouse and instruction, the bank's formula texts."""
     table = read_table(trajectories, TRAJECTORIES_SCHEMA, "crate")
     ids = table.column("traj_id").to_pylist()
@@ -161,11 +175,18 @@ def read_demonstrations(trajectories: Path, envs: Path, tasks: Path, bank: Path,
     keys = list(zip(table.column("env_id").to_pylist(), table.column("task_id").to_pylist(), strict=True))
     formulas = read_table(bank, BANK_SCHEMA, "formulas", columns=["formula_id", "text"]).to_pandas()
     index, ego, room, states = load_frames(frames, resolution)
-    return Demonstrations(dict(zip(ids, column_arrays(table, "position"), strict=True)),
-                          {i: scenes.task(*k).instruction for i, k in zip(ids, keys, strict=True)},
-                          {i: scenes.warehouses[k[0]] for i, k in zip(ids, keys, strict=True)}, index, ego, room,
-                          states, dict(zip(formulas.formula_id, formulas.text, strict=True)), chunk,
-                          episode_steps)  # fmt: skip
+    return Demonstrations(
+        dict(zip(ids, column_arrays(table, "position"), strict=True)),
+        {i: scenes.task(*k).instruction for i, k in zip(ids, keys, strict=True)},
+        {i: scenes.warehouses[k[0]] for i, k in zip(ids, keys, strict=True)},
+        index,
+        ego,
+        room,
+        states,
+        dict(zip(formulas.formula_id, formulas.text, strict=True)),
+        chunk,
+        episode_steps,
+    )
 
 
 def read_d_plus(demos: Path, data: Demonstrations) -> np.ndarray:

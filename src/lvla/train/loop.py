@@ -50,9 +50,18 @@ class LoopConfig:
     @classmethod
     def from_params(cls, common: Any, steps: int) -> LoopConfig:
         """From the ``train.common`` params section and the method's step count (warm-up at most ``steps``)."""
-        return cls(steps, common.lr, min(common.warmup, steps), common.weight_decay, common.grad_clip,
-                   common.save_every, common.log_every, common.ema_decay, common.snapshots,
-                   common.precision)  # fmt: skip
+        return cls(
+            steps,
+            common.lr,
+            min(common.warmup, steps),
+            common.weight_decay,
+            common.grad_clip,
+            common.save_every,
+            common.log_every,
+            common.ema_decay,
+            common.snapshots,
+            common.precision,
+        )
 
     def snapshot_steps(self) -> list[int]:
         """The steps after which a snapshot is kept: ``snapshots`` evenly spaced, the last one the final step."""
@@ -81,9 +90,17 @@ def lr_factor(step: int, settings: LoopConfig) -> float:
 Snapshot = Callable[[int, dict[str, torch.Tensor]], None]
 
 
-def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tracker: Tracker, seed: int,
-               state_path: Path, fingerprint: str, desc: str,
-               snapshot: Snapshot | None = None) -> dict[str, float]:  # fmt: skip
+def train_loop(
+    model: torch.nn.Module,
+    step_fn: StepFn,
+    settings: LoopConfig,
+    tracker: Tracker,
+    seed: int,
+    state_path: Path,
+    fingerprint: str,
+    desc: str,
+    snapshot: Snapshot | None = None,
+) -> dict[str, float]:
     """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values.
 
     With ``ema_decay`` the model ends holding the moving average of its weights; ``snapshot(step, state)``
@@ -97,8 +114,14 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
     ema = Ema(model, settings.ema_decay) if settings.ema_decay > 0 else None
     start = _resume(state_path, fingerprint, model, optimizer, schedule, generator, ema)
     last: dict[str, float] = {}
-    bar = tqdm(range(start, settings.steps), desc=desc, file=sys.stderr, initial=start, total=settings.steps,
-               disable=os.environ.get("LVLA_PROGRESS") == "0")  # fmt: skip
+    bar = tqdm(
+        range(start, settings.steps),
+        desc=desc,
+        file=sys.stderr,
+        initial=start,
+        total=settings.steps,
+        disable=os.environ.get("LVLA_PROGRESS") == "0",
+    )
     clock, seen, keep = time.perf_counter(), 0, set(settings.snapshot_steps())
     for step in bar:
         with torch.autocast(device, dtype=torch.bfloat16, enabled=settings.precision == "bf16"):
@@ -115,8 +138,13 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
         seen += samples
         if (step + 1) % settings.log_every == 0 or step + 1 == settings.steps:
             rate = seen / max(time.perf_counter() - clock, 1e-9)
-            last = {"loss": float(loss.detach()), **logs, "lr": schedule.get_last_lr()[0], "grad_norm": grad_norm,
-                    "samples_per_s": rate}  # fmt: skip
+            last = {
+                "loss": float(loss.detach()),
+                **logs,
+                "lr": schedule.get_last_lr()[0],
+                "grad_norm": grad_norm,
+                "samples_per_s": rate,
+            }
             tracker.log_metrics(last, step=step + 1)
             bar.set_postfix(loss=f"{last['loss']:.4f}")
             clock, seen = time.perf_counter(), 0
@@ -128,16 +156,37 @@ def train_loop(model: torch.nn.Module, step_fn: StepFn, settings: LoopConfig, tr
     return last
 
 
-def _save(path: Path, fingerprint: str, step: int, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
-          schedule: LRScheduler, generator: torch.Generator, ema: Ema | None) -> None:  # fmt: skip
-    state = {"fingerprint": fingerprint, "step": step, "model": model.state_dict(), "optimizer": optimizer.state_dict(),
-             "schedule": schedule.state_dict(), "generator": generator.get_state(),
-             "ema": ema.state_dict() if ema is not None else {}}  # fmt: skip
+def _save(
+    path: Path,
+    fingerprint: str,
+    step: int,
+    model: torch.nn.Module,
+    optimizer: torch.optim.Optimizer,
+    schedule: LRScheduler,
+    generator: torch.Generator,
+    ema: Ema | None,
+) -> None:
+    state = {
+        "fingerprint": fingerprint,
+        "step": step,
+        "model": model.state_dict(),
+        "optimizer": optimizer.state_dict(),
+        "schedule": schedule.state_dict(),
+        "generator": generator.get_state(),
+        "ema": ema.state_dict() if ema is not None else {},
+    }
     save_checkpoint(state, path)
 
 
-def _resume(path: Path, fingerprint: str, model: torch.nn.Module, optimizer: torch.optim.Optimizer,
-            schedule: LRScheduler, generator: torch.Generator, ema: Ema | None) -> int:  # fmt: skip
+def _resume(
+    path: Path,
+    fingerprint: str,
+    model: torch.nn.Module,
+    optimizer: torch.optim.Optimizer,
+    schedule: LRScheduler,
+    generator: torch.Generator,
+    ema: Ema | None,
+) -> int:
     """The step to start from: a saved state with this fingerprint, else 0 (a stale state is discarded)."""
     if not path.is_file():
         return 0

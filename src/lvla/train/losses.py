@@ -36,8 +36,9 @@ def spliced_episodes(episodes: torch.Tensor, chunks: torch.Tensor, steps: Sequen
     return torch.stack(out)
 
 
-def smooth_robustness_pairs(texts: Sequence[str], episodes: torch.Tensor, beta: float,
-                            signals: Sequence[str] = ("x", "y", "z")) -> torch.Tensor:  # fmt: skip
+def smooth_robustness_pairs(
+    texts: Sequence[str], episodes: torch.Tensor, beta: float, signals: Sequence[str] = ("x", "y", "z")
+) -> torch.Tensor:
     """ρ̃ of formula b on episode b, (B,): one pair per sample, not the full formulas × episodes grid."""
     semantics, values = SmoothSemantics(beta), []
     for text, episode in zip(texts, episodes, strict=True):

@@ -75,9 +75,11 @@ def build_policy(
         return policy, None, None
     init, normalizer, state = load_policy(init_checkpoint, f"train@{spec.init}")
     if state.get("method", {}).get("name") != spec.init:
-        raise ArtifactError(f"{init_checkpoint} is the checkpoint of {state.get('method', {}).get('name')!r}, not of "
-                            f"{spec.init!r}, the method {spec.name!r} starts from; fix train.methods.{spec.name}."
-                            "init_artifact")  # fmt: skip
+        raise ArtifactError(
+            f"{init_checkpoint} is the checkpoint of {state.get('method', {}).get('name')!r}, not of "
+            f"{spec.init!r}, the method {spec.name!r} starts from; fix train.methods.{spec.name}."
+            "init_artifact"
+        )
     if spec.objective == "ipo":
         if init.cfg != cfg:
             raise CheckpointMismatch(f"{spec.name} must start from a method of the same config; {spec.init} differs")

@@ -56,9 +56,15 @@ class ObjectiveConfig:
         return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields)
 
 
-def _batch(processor: Processor, demos: Demonstrations, traj: np.ndarray, steps: np.ndarray,
-           formulas: list[str] | None, device: torch.device,
-           shift: np.ndarray | None = None) -> dict[str, Any]:  # fmt: skip
+def _batch(
+    processor: Processor,
+    demos: Demonstrations,
+    traj: np.ndarray,
+    steps: np.ndarray,
+    formulas: list[str] | None,
+    device: torch.device,
+    shift: np.ndarray | None = None,
+) -> dict[str, Any]:
     """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
     demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn)."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
@@ -84,8 +90,15 @@ def _noise(shape: tuple[int, ...], generator: torch.Generator) -> torch.Tensor:
     return torch.randn(shape, generator=generator)
 
 
-def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
-                       s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
+def flow_matching_step(
+    policy: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    samples: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+):
     """Conditional flow matching on sampled (traj, step[, formula]) rows."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
@@ -95,8 +108,15 @@ def flow_matching_step(policy: Policy, processor: Processor, demos: Demonstratio
     return loss, logs, len(rows)
 
 
-def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, samples: np.ndarray,
-                s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
+def smooth_step(
+    policy: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    samples: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+):
     """L_FM + λ_ρ·(−ρ̃(ŝ, φ)), ŝ the one-step denoised chunk spliced into the demonstration."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]]
@@ -115,17 +135,30 @@ def smooth_step(policy: Policy, processor: Processor, demos: Demonstrations, sam
     return loss, {"flow_matching_loss": float(fm.detach()), "smooth_rho": float(rho.mean().detach())}, len(rows)
 
 
-def trajectory_losses(policy: Policy, batch: dict[str, Any], a_pos: torch.Tensor, a_neg: torch.Tensor,
-                      noise: torch.Tensor, time: torch.Tensor, pairs: int,
-                      windows: int) -> tuple[torch.Tensor, torch.Tensor]:  # fmt: skip
+def trajectory_losses(
+    policy: Policy,
+    batch: dict[str, Any],
+    a_pos: torch.Tensor,
+    a_neg: torch.Tensor,
+    noise: torch.Tensor,
+    time: torch.Tensor,
+    pairs: int,
+    windows: int,
+) -> tuple[torch.Tensor, torch.Tensor]:
     """(ℓ̄⁺, ℓ̄⁻) per pair (P,): the flow-matching losses of a⁺ and a⁻ averaged over each pair's windows, both in the
     contexts of ``batch`` (o⁺), whose prefix is encoded once."""
     pos, neg = policy.flow_losses(batch, (a_pos, a_neg), noise, time)
     return pos.view(pairs, windows).mean(dim=1), neg.view(pairs, windows).mean(dim=1)
 
 
-def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s: ObjectiveConfig,
-               generator: torch.Generator, device: torch.device):  # fmt: skip
+def pair_batch(
+    processor: Processor,
+    demos: Demonstrations,
+    pairs: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+):
     """Contexts ξ_{i,τ} = (o⁺_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated."""
     pos_traj, steps, formulas, neg_traj = [], [], [], []
     for pos, neg, formula in pairs:
@@ -142,8 +175,16 @@ def pair_batch(processor: Processor, demos: Demonstrations, pairs: np.ndarray, s
     return batch, batch["actions"], a_neg, eps, gamma
 
 
-def ipo_step(policy: Policy, reference: Policy, processor: Processor, demos: Demonstrations, pairs: np.ndarray,
-             s: ObjectiveConfig, generator: torch.Generator, device: torch.device):  # fmt: skip
+def ipo_step(
+    policy: Policy,
+    reference: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    pairs: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+):
     """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs."""
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
     batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
@@ -151,8 +192,9 @@ def ipo_step(policy: Policy, reference: Policy, processor: Processor, demos: Dem
     cur_pos, cur_neg = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, p, w)
     with torch.no_grad():
         ref_pos, ref_neg = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, p, w)
-    loss, terms = ipo_objective(cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta,
-                                s.anchor_weight)  # fmt: skip
+    loss, terms = ipo_objective(
+        cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta, s.anchor_weight
+    )
     logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
     return loss, logs, 2 * p * w
 
@@ -191,8 +233,16 @@ def preference_fractions(
     return {"delta_positive": frac(gaps), "prefers_satisfying": frac(cur), "reference_prefers_satisfying": frac(ref)}
 
 
-def step_for(objective: str, policy: Policy, reference: Policy | None, processor: Processor, demos: Demonstrations,
-             data: np.ndarray, s: ObjectiveConfig, device: torch.device) -> Callable:  # fmt: skip
+def step_for(
+    objective: str,
+    policy: Policy,
+    reference: Policy | None,
+    processor: Processor,
+    demos: Demonstrations,
+    data: np.ndarray,
+    s: ObjectiveConfig,
+    device: torch.device,
+) -> Callable:
     """The loop's step function of ``objective`` on ``data``: samples (traj, step[, formula]) or pairs for IPO."""
     if objective == "ipo":
         return partial(ipo_step, policy, reference, processor, demos, data, s, device=device)
