@@ -145,6 +145,18 @@ def _bench_policy(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench_profile(args: argparse.Namespace) -> int:
+    from lvla.bench.profile import profile_step, report
+    from lvla.models.policy import PolicyConfig
+
+    params = config.load(args.params)
+    cfg = PolicyConfig.from_params(
+        params.policy, params.encoder.architecture, params.render.resolution, len(params.stl.signals)
+    )
+    print(report(cfg, profile_step(cfg, _scene_warehouses(params)[0], args.batch_size, args.steps)))
+    return 0
+
+
 def _bench_noop(args: argparse.Namespace) -> int:
     from lvla.bench.noop import bench_noop
 
@@ -503,6 +515,11 @@ def build_parser() -> argparse.ArgumentParser:
     policy.add_argument("--batch-size", type=int, default=32)
     policy.add_argument("--variants", nargs="+", default=["graph", "text", "none"], choices=["graph", "text", "none"])
     policy.set_defaults(func=_bench_policy)
+    prof = bench.add_parser("profile", help="where a training step's time and FLOPs go, part by part")
+    prof.add_argument("--params", default="params.yaml")
+    prof.add_argument("--batch-size", type=int, default=64, help="the base's batch (params: train.base.optim)")
+    prof.add_argument("--steps", type=int, default=5, help="profiled steps after one warm-up step")
+    prof.set_defaults(func=_bench_profile)
     noop = bench.add_parser("noop", help="`dvc repro` on an up-to-date pipeline (run after `make repro`)")
     noop.add_argument("--repeats", type=int, default=3)
     noop.set_defaults(func=_bench_noop)
