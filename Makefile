@@ -59,7 +59,7 @@ repro: setup
 	$(BIN)/lvla timings
 
 test: setup
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q --durations=30
 
 lint: setup
 	$(BIN)/ruff check src pipeline tests

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from lvla import config
+from lvla.commands import demo
 from lvla.errors import LvlaError, ParamsError
 
 # Where `dvc repro` puts the artifacts the commands read (dvc.yaml's vars; tests/test_cli.py checks them).
@@ -549,6 +550,8 @@ def build_parser() -> argparse.ArgumentParser:
     seeds.add_argument("--paired", default="reports/paired_comparisons.json")
     seeds.add_argument("--out", help="also write the Markdown to this file")
     seeds.set_defaults(func=_seeds)
+
+    demo.add_parser(sub)
 
     timings = sub.add_parser("timings", help="per-stage wall times of the latest MLflow runs (reports/timings.md)")
     timings.add_argument("--params", default="params.yaml")

@@ -1,0 +1,1 @@
+"""The `lvla` command groups, one module each, registered by :mod:`lvla.cli`."""
