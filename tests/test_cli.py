@@ -50,7 +50,7 @@ def test_params_apply_refuses_an_invalid_profile(tmp_path, capsys):
 
 
 def test_artifact_defaults_are_where_dvc_yaml_puts_them():
-    from lvla.cli import ARTIFACT_DEFAULTS
+    from lvla.commands.common import ARTIFACT_DEFAULTS
 
     paths = yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"][0]["art"]
     assert all(paths[name] == default for name, default in ARTIFACT_DEFAULTS.items())

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import threadpoolctl
 
-from lvla.cli import _scene_instances
+from lvla.commands.common import scene_instances
 from lvla.crate.generate import plan_and_check
 from lvla.crate.plan import CrateConfig
 from lvla.errors import ParamsError
@@ -20,7 +20,7 @@ from tests.defaults import PARAMS
 
 def main(out: str, n_tasks: int) -> None:
     params = PARAMS
-    instances = _scene_instances(params)[:n_tasks]  # warehouse-major: warehouse 0's tasks come first
+    instances = scene_instances(params)[:n_tasks]  # warehouse-major: warehouse 0's tasks come first
     if {i.env_id for i in instances} != {0}:
         raise ParamsError(f"warehouse 0 has fewer than {n_tasks} tasks in params.yaml; ask for fewer")
     spec = CrateConfig.from_params(params.crate, params.rate_hz)

@@ -13,7 +13,8 @@ import yaml
 
 from lvla import config
 from lvla.artifacts import write_parquet
-from lvla.cli import ARTIFACT_DEFAULTS, DIAGNOSE_DEFAULTS, SUPERVISION_PAIRS, main
+from lvla.cli import main
+from lvla.commands.common import ARTIFACT_DEFAULTS, DIAGNOSE_DEFAULTS, SUPERVISION_PAIRS
 from lvla.crate.model import Trajectory
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_table
 from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA, PAIRS_SCHEMA

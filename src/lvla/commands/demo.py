@@ -15,17 +15,14 @@ from pathlib import Path
 import yaml
 
 from lvla import config
+from lvla.commands import common
 from lvla.demo import inputs
 from lvla.errors import LvlaError
 
-# Where `dvc repro` puts what the demo reads (dvc.yaml's vars; tests/commands/test_demo.py checks them).
+# What the demo reads, where dvc.yaml puts it (tests/e2e/test_demo.py checks them against dvc.yaml).
 DEMO_DEFAULTS = {
-    "envs": "artifacts/scenes/envs.parquet",
-    "tasks": "artifacts/scenes/tasks.parquet",
-    "mjcf": "artifacts/scenes/mjcf",
-    "bank": "artifacts/formulas/bank.parquet",
-    "entries": "artifacts/curate/eval_entries.parquet",
-    "models": "artifacts/models",
+    name: {**common.ARTIFACT_DEFAULTS, **common.DIAGNOSE_DEFAULTS}[name]
+    for name in ("envs", "tasks", "mjcf", "bank", "entries", "models")
 }
 
 

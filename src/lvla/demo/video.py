@@ -96,6 +96,10 @@ class _Panel:
         self.cursor = ax.axvline(0.0, color="0.4", lw=0.6)
         self.seconds = seconds
 
+    def animated(self) -> list:
+        """The artists that change from frame to frame (drawn over the static background, see :func:`frames`)."""
+        return [self.ego, self.room, self.path, self.chunk, self.drone, self.rho_line, self.cursor, self.title]
+
     def update(self, t: int) -> None:
         v, flight = self.v, self.v.flight
         self.ego.set_data(v.ego[t])
@@ -124,13 +128,21 @@ def _figure(views: Sequence[Views], warehouse: Warehouse, rate_hz: float) -> tup
 
 
 def frames(views: Sequence[Views], warehouse: Warehouse, rate_hz: float, steps: Sequence[int]):
-    """Yield the video's RGB frames (H, W, 3) uint8 at ``steps``."""
+    """Yield the video's RGB frames (H, W, 3) uint8 at ``steps``: the axes, maps and labels are drawn once, and
+    each frame redraws only the artists that move over that background (matplotlib's blitting)."""
     fig, panels = _figure(views, warehouse, rate_hz)
+    moving = [a for panel in panels for a in panel.animated()]
+    for artist in moving:
+        artist.set_animated(True)  # left out of the full draw: the background is drawn once
     try:
+        fig.canvas.draw()
+        background = fig.canvas.copy_from_bbox(fig.bbox)
         for t in steps:
+            fig.canvas.restore_region(background)
             for panel in panels:
                 panel.update(t)
-            fig.canvas.draw()
+            for artist in moving:
+                fig.draw_artist(artist)
             yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
     finally:
         plt.close(fig)
