@@ -34,12 +34,36 @@ def latest_stage_times(uri: str, experiment: str, project_root: Path) -> list[tu
     return sorted(latest.values(), key=lambda r: r[2])
 
 
-def write_timings(rows: list[tuple[str, float, str, str]], path: Path) -> Path:
+def machine() -> str:
+    """This machine in words: CPU model, logical CPUs, and the vector extensions that decide torch's speed."""
+    import os
+    import platform
+
+    model, flags = platform.processor() or platform.machine(), set()
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.is_file():
+        for line in cpuinfo.read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = set(value.split())
+            if model and flags:
+                break
+    vector = [
+        name for name, flag in (("AVX2", "avx2"), ("AVX-512", "avx512f"), ("AMX-BF16", "amx_bf16")) if flag in flags
+    ]
+    return f"{model}, {os.cpu_count()} logical CPUs, {' + '.join(vector) or 'no AVX2'}"
+
+
+def write_timings(rows: list[tuple[str, float, str, str]], path: Path, where: str | None = None) -> Path:
+    """The Markdown table of ``rows``, headed by the machine they ran on (``where``; default: this one)."""
     total = sum(r[1] for r in rows)
     lines = [
         "# Per-stage wall times",
         "",
-        "The latest finished MLflow run of every stage (`lvla timings`).",
+        "The latest finished MLflow run of every stage (`lvla timings`), on "
+        f"{where or machine()} (the machine `lvla timings` ran on: run it where `dvc repro` ran).",
         "",
         "| stage | wall time (s) | started (UTC) | git commit |",
         "|---|---|---|---|",
