@@ -128,6 +128,37 @@ def _bench_noop(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench_eval(args: argparse.Namespace) -> int:
+    from lvla.bench.evaluation import bench_eval, report
+    from lvla.evaluate.counterfactual import reads_formula
+    from lvla.evaluate.entries import read_entries
+    from lvla.evaluate.rollout import EvalConfig
+    from lvla.models.checkpoint import load_policy
+    from lvla.models.processor import Processor
+    from lvla.scenes.mjcf import read_mjcf
+    from lvla.scenes.tables import read_scenes
+
+    params = config.load(args.params)
+    paths = {**common.ARTIFACT_DEFAULTS, **common.DIAGNOSE_DEFAULTS}
+    scenes = read_scenes(Path(paths["envs"]), Path(paths["tasks"]))
+    entries = read_entries(Path(paths["entries"]), scenes, Path(paths["bank"]))
+    stage = f"train@{args.method}"
+    policy, normalizer, _ = load_policy(Path(paths["models"]) / f"{args.method}.pt", stage)
+    processor = Processor(policy.cfg, normalizer, tuple(params.stl.signals))
+    env = args.env if args.env is not None else min(entries)
+    result = bench_eval(
+        policy,
+        processor,
+        read_mjcf(Path(paths["mjcf"]), env),
+        scenes.warehouses[env],
+        entries[env],
+        EvalConfig.from_params(params),
+    )
+    total = sum(len(e.starts) for group in entries.values() for e in group)
+    print(report(args.method, result, total, reads_formula(policy.cfg.spec_input)))
+    return 0
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     bench = sub.add_parser("bench", help="benchmarks").add_subparsers(dest="name", required=True)
     stl = bench.add_parser("stl", help="vectorized robustness vs rtamt on bank formulas")
@@ -158,6 +189,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     prof.add_argument("--batch-size", type=int, default=64, help="the base's batch (params: train.base.optim)")
     prof.add_argument("--steps", type=int, default=5, help="profiled steps after one warm-up step")
     prof.set_defaults(func=_bench_profile)
+    ev = bench.add_parser("eval", help="one warehouse's closed-loop evaluation: render, batch, inference, simulator")
+    ev.add_argument("method", nargs="?", default="logic_vla", help="a trained method (default logic_vla)")
+    ev.add_argument("--env", type=int, help="the warehouse (default: the first with entries)")
+    ev.add_argument("--params", default="params.yaml")
+    ev.set_defaults(func=_bench_eval)
     noop = bench.add_parser("noop", help="`dvc repro` on an up-to-date pipeline (run after `make repro`)")
     noop.add_argument("--repeats", type=int, default=3)
     noop.set_defaults(func=_bench_noop)

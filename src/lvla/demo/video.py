@@ -47,7 +47,7 @@ class _Panel:
 
     def __init__(self, fig: plt.Figure, spec, views: Views, warehouse: Warehouse, rate_hz: float) -> None:
         self.v, self.rate = views, rate_hz
-        grid = spec.subgridspec(2, 3, height_ratios=(3.0, 1.0), hspace=0.35, wspace=0.08)
+        grid = spec.subgridspec(2, 3, height_ratios=(3.0, 1.0), hspace=0.45, wspace=0.08)
         ego_ax, room_ax, self.map = (fig.add_subplot(grid[0, i]) for i in range(3))
         for ax, title in ((ego_ax, "egocentric camera"), (room_ax, "room view")):
             ax.set_axis_off()
@@ -57,7 +57,7 @@ class _Panel:
         self._draw_map(warehouse)
         self.strip = fig.add_subplot(grid[1, :])
         self._draw_strip()
-        self.title = ego_ax.text(0.0, 1.25, "", transform=ego_ax.transAxes, fontsize=9, fontweight="bold")
+        self.title = self.strip.text(0.0, 1.06, "", transform=self.strip.transAxes, fontsize=9, fontweight="bold")
 
     def _draw_map(self, w: Warehouse) -> None:
         ax, flight = self.map, self.v.flight
@@ -120,7 +120,7 @@ class _Panel:
 
 def _figure(views: Sequence[Views], warehouse: Warehouse, rate_hz: float) -> tuple[plt.Figure, list[_Panel]]:
     fig = plt.figure(figsize=(PANEL_INCHES[0] * len(views), PANEL_INCHES[1]), dpi=DPI)
-    grid = fig.add_gridspec(1, len(views), left=0.04, right=0.98, top=0.80, bottom=0.09, wspace=0.12)
+    grid = fig.add_gridspec(1, len(views), left=0.06, right=0.98, top=0.84, bottom=0.09, wspace=0.12)
     panels = [_Panel(fig, grid[0, i], v, warehouse, rate_hz) for i, v in enumerate(views)]
     entry = views[0].flight.entry
     fig.suptitle(f"“{entry.instruction}”\nφ = {entry.prompt_formula}", fontsize=9, y=0.985)
