@@ -84,7 +84,10 @@ def test_a_formula_of_ones_own_flies(pipeline, tmp_path, capsys, monkeypatch):
             ["--method", "base", "--env", "0", "--task", "7", "--formula", "always[0:5](z >= 0.5)"],
             "--task 7: out of range",
         ),
-        (["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](x <"], "position 15"),
+        (
+            ["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](x <"],
+            "position 14: expected '<=' or '>='",
+        ),
         (["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](q <= 1)"], "unknown signal 'q'"),
         (
             [
