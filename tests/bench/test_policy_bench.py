@@ -7,22 +7,12 @@ import torch
 
 from lvla.bench.policy import _batch, _cached_vision_rate, bench_policy, report
 from lvla.models.policy import Policy
-from tests.defaults import encoder_config, policy_config
+from tests.bench.small import small_config
 from tests.sim.scenes import one_box
 
 
 def test_policy_bench_reports_every_number():
-    cfg = policy_config(
-        resolution=32,
-        width=16,
-        expert_width=16,
-        layers=1,
-        heads=2,
-        head_dim=8,
-        chunk=4,
-        inference_steps=2,
-        encoder=encoder_config(width=8, layers=1, out_dim=8),
-    )
+    cfg = small_config()
     result = bench_policy(cfg, one_box(), batch_size=2, steps=1, compile_backend="eager")  # no C++ build in tests
     assert result["parameters"] > 0 and result["train_samples_per_s_fp32"] > 0 < result["train_samples_per_s_bf16"]
     assert result["train_samples_per_s_cached_vision"] > 0 < result["train_samples_per_s_compiled"]
@@ -34,17 +24,7 @@ def test_policy_bench_reports_every_number():
 
 
 def test_the_cached_vision_timing_leaves_the_stem_in_place():
-    cfg = policy_config(
-        resolution=32,
-        width=16,
-        expert_width=16,
-        layers=1,
-        heads=2,
-        head_dim=8,
-        chunk=4,
-        inference_steps=2,
-        encoder=encoder_config(width=8, layers=1, out_dim=8),
-    )
+    cfg = small_config()
     policy = Policy(cfg)
     stem = policy.vision
     before = [p.detach().clone() for p in stem.parameters()]

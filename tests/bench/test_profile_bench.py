@@ -8,26 +8,12 @@ import torch
 from lvla.bench.policy import _batch
 from lvla.bench.profile import PARTS, _labelled, profile_step, report, step_flops
 from lvla.models.policy import Policy
-from tests.defaults import encoder_config, policy_config
+from tests.bench.small import small_config
 from tests.sim.scenes import one_box
 
 
-def _cfg():
-    return policy_config(
-        resolution=32,
-        width=16,
-        expert_width=16,
-        layers=1,
-        heads=2,
-        head_dim=8,
-        chunk=4,
-        inference_steps=2,
-        encoder=encoder_config(width=8, layers=1, out_dim=8),
-    )
-
-
 def test_the_parts_flops_add_up_to_the_step():
-    policy = Policy(_cfg())
+    policy = Policy(small_config())
     flops = step_flops(policy, _batch(policy.cfg, one_box(), 2, np.random.default_rng(0)))
     for direction in ("forward", "backward"):
         parts = sum(flops[p][direction] for p in (*PARTS, "other"))
@@ -38,7 +24,7 @@ def test_the_parts_flops_add_up_to_the_step():
 
 
 def test_the_labels_come_off_and_the_outputs_are_unchanged():
-    policy = Policy(_cfg())
+    policy = Policy(small_config())
     batch = _batch(policy.cfg, one_box(), 2, np.random.default_rng(0))
     noise, time = torch.randn_like(batch["actions"]), torch.full((2,), 0.3)
     before = policy(batch, noise=noise, time=time)[0]
@@ -50,7 +36,7 @@ def test_the_labels_come_off_and_the_outputs_are_unchanged():
 
 
 def test_the_report_names_every_part_and_phase():
-    cfg = _cfg()
+    cfg = small_config()
     result = profile_step(cfg, one_box(), batch_size=2, steps=1)
     assert set(PARTS) <= set(result["times"]) and {"data", "backward", "optimizer"} <= set(result["times"])
     text = report(cfg, result)

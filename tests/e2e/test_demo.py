@@ -69,72 +69,21 @@ def test_a_formula_of_ones_own_flies(pipeline, tmp_path, capsys, monkeypatch):
     assert out.stat().st_size > 0
 
 
+OWN = ["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](z >= 0.5)"]  # a valid flight
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
-        (
-            ["--method", "logic_vl", "--env", "0", "--task", "0", "--formula", "always[0:5](z >= 0.5)"],
-            "did you mean logic_vla",
-        ),
-        (
-            ["--method", "base", "--env", "9", "--task", "0", "--formula", "always[0:5](z >= 0.5)"],
-            "--env 9: out of range",
-        ),
-        (
-            ["--method", "base", "--env", "0", "--task", "7", "--formula", "always[0:5](z >= 0.5)"],
-            "--task 7: out of range",
-        ),
-        (
-            ["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](x <"],
-            "position 14: expected '<=' or '>='",
-        ),
-        (["--method", "base", "--env", "0", "--task", "0", "--formula", "always[0:5](q <= 1)"], "unknown signal 'q'"),
-        (
-            [
-                "--method",
-                "base",
-                "--env",
-                "0",
-                "--task",
-                "0",
-                "--formula",
-                "always[0:5](z >= 0.5)",
-                "--start",
-                "99,99,1",
-            ],
-            "outside the start",
-        ),
+        (["--method", "logic_vl", *OWN[2:]], "did you mean logic_vla"),
+        (["--method", "base", "--env", "9", *OWN[4:]], "--env 9: out of range"),
+        (["--method", "base", "--env", "0", "--task", "7", *OWN[6:]], "--task 7: out of range"),
+        ([*OWN[:-1], "always[0:5](x <"], "position 14: expected '<=' or '>='"),
+        ([*OWN[:-1], "always[0:5](q <= 1)"], "unknown signal 'q'"),
+        ([*OWN, "--start", "99,99,1"], "outside the start"),
         (["--method", "base", "--entry", "0", "--start", "9"], "--start 9: with --entry"),
-        (
-            [
-                "--method",
-                "base",
-                "--env",
-                "0",
-                "--task",
-                "0",
-                "--formula",
-                "always[0:5](z >= 0.5)",
-                "--models",
-                "nowhere",
-            ],
-            "no checkpoint",
-        ),
-        (
-            [
-                "--method",
-                "base",
-                "--env",
-                "0",
-                "--task",
-                "0",
-                "--formula",
-                "always[0:5](z >= 0.5)",
-                "--out",
-                "no/such/x.mp4",
-            ],
-            "not exist",
-        ),
+        ([*OWN, "--models", "nowhere"], "no checkpoint"),
+        ([*OWN, "--out", "no/such/x.mp4"], "not exist"),
     ],
 )
 def test_every_bad_input_gets_one_line_and_status_2(pipeline, tmp_path, capsys, monkeypatch, extra, message):

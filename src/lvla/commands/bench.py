@@ -88,13 +88,10 @@ def _bench_policy(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from lvla.bench.policy import bench_policy, report
-    from lvla.models.policy import PolicyConfig
 
     params = config.load(args.params)
     warehouse = common.scene_warehouses(params)[0]
-    base = PolicyConfig.from_params(
-        params.policy, params.encoder.architecture, params.render.resolution, len(params.stl.signals)
-    )
+    base = common.policy_config(params)
     for spec in args.variants:
         cfg = replace(base, spec_input=spec)
         print(report(cfg, bench_policy(cfg, warehouse, args.batch_size)))
@@ -103,12 +100,9 @@ def _bench_policy(args: argparse.Namespace) -> int:
 
 def _bench_profile(args: argparse.Namespace) -> int:
     from lvla.bench.profile import profile_step, report
-    from lvla.models.policy import PolicyConfig
 
     params = config.load(args.params)
-    cfg = PolicyConfig.from_params(
-        params.policy, params.encoder.architecture, params.render.resolution, len(params.stl.signals)
-    )
+    cfg = common.policy_config(params)
     print(report(cfg, profile_step(cfg, common.scene_warehouses(params)[0], args.batch_size, args.steps)))
     return 0
 

@@ -60,3 +60,12 @@ def positions_by_id(path: Path) -> dict[int, np.ndarray]:
 
     table = read_table(path, TRAJECTORIES_SCHEMA, "crate")
     return dict(zip(table.column("traj_id").to_pylist(), column_arrays(table, "position"), strict=True))
+
+
+def policy_config(params: config.Params):
+    """The policy section's config, as every train stage builds it before the method's own switches."""
+    from lvla.models.policy import PolicyConfig
+
+    return PolicyConfig.from_params(
+        params.policy, params.encoder.architecture, params.render.resolution, len(params.stl.signals)
+    )

@@ -102,12 +102,11 @@ def _start_index(text: str | None, n: int) -> int:
 def _policies(names: list[str], params: config.Params, models: Path, lock: Path) -> dict:
     """Each method's (policy, processor), from the checkpoint dvc.lock records, its config checked too."""
     from lvla.models.checkpoint import load_policy
-    from lvla.models.policy import PolicyConfig
     from lvla.models.processor import Processor
     from lvla.train.methods import MethodConfig, method_policy_config
 
     signals = tuple(params.stl.signals)
-    base = PolicyConfig.from_params(params.policy, params.encoder.architecture, params.render.resolution, len(signals))
+    base = common.policy_config(params)
     out = {}
     for name in names:
         stage, path = f"train@{name}", models / f"{name}.pt"
