@@ -17,12 +17,22 @@ def _committed_json(rev: str, path: str) -> dict | None:
     return json.loads(shown.stdout) if shown.returncode == 0 else None
 
 
+def _show(text: str, out: str | None) -> int:
+    """Print the Markdown, and write it to ``out`` too when one is given."""
+    from lvla.artifacts import atomic_path
+
+    print(text, end="")
+    if out:
+        with atomic_path(Path(out)) as tmp:
+            tmp.write_text(text)
+    return 0
+
+
 def _sweep(args: argparse.Namespace) -> int:
     """A method's sweep table (Seen only) from `dvc exp show --json` (run here unless ``--json`` names its output)."""
     import json
     import subprocess
 
-    from lvla.artifacts import atomic_path
     from lvla.report.sweep import rows_from_experiments, sweep_markdown
 
     if args.json:
@@ -36,17 +46,13 @@ def _sweep(args: argparse.Namespace) -> int:
             "and `dvc queue start`, then `dvc exp show` lists them"
         )
     table = sweep_markdown(rows)
-    print(table, end="")
-    if args.out:
-        with atomic_path(Path(args.out)) as tmp:
-            tmp.write_text(table)
-    return 0
+    return _show(table, args.out)
 
 
 def _seeds(args: argparse.Namespace) -> int:
     """Two methods and their training-seed replicas (profiles/seeds.yaml): rates per split, then the paired
     difference of the second minus the first, seed by seed."""
-    from lvla.artifacts import atomic_path, read_json
+    from lvla.artifacts import read_json
     from lvla.report.seeds import paired_markdown, rates_markdown
 
     folder = Path(args.metrics)
@@ -63,11 +69,7 @@ def _seeds(args: argparse.Namespace) -> int:
             f"{paired_markdown(paired, args.second, args.first, list(metrics))}",
         ]
     )
-    print(text, end="")
-    if args.out:
-        with atomic_path(Path(args.out)) as tmp:
-            tmp.write_text(text)
-    return 0
+    return _show(text, args.out)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
