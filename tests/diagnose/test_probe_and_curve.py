@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from lvla.diagnose.curve import curve, curve_metrics, snapshot_step
+from lvla.diagnose.curve import curve, curve_metrics, snapshot_step, write_curve_csv
 from lvla.diagnose.probe import probe, tau0_keys
 from lvla.diagnose.sampling import sample_chunks
 from lvla.models.policy import Policy
@@ -76,7 +76,7 @@ def test_the_formula_probe_moves_an_stl_aware_chunk_and_needs_two_formulas():
     }
 
 
-def test_the_curve_logs_every_snapshot_at_its_step():
+def test_the_curve_logs_every_snapshot_at_its_step(tmp_path):
     summaries = {
         100: {"all": {"nl_task": 10.0, "collision": 50.0, "first_target_min_dist_m": {"median": 0.5}}},
         200: {
@@ -103,6 +103,12 @@ def test_the_curve_logs_every_snapshot_at_its_step():
     with pytest.raises(ValueError):
         snapshot_step(Path("x/final.pt"), {})
     assert curve_metrics({"all": {"stage_2": None}}) == {}
+    table = write_curve_csv(rows, tmp_path / "curve.csv")  # the file `dvc plots show` reads: one row per step
+    assert table.read_text().splitlines() == [
+        "step,all/nl_task,all/collision,all/first_target_min_dist_m_median,reach/nl_task",
+        "100,10,50,0.5,",
+        "200,20,,,30",
+    ]
 
 
 def test_a_disabled_tracking_section_gives_the_null_tracker():

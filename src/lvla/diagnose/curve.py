@@ -2,15 +2,19 @@
 
 ``train@<method>`` writes evenly spaced snapshots (:func:`lvla.models.checkpoint.snapshot_paths`); each is
 rolled out on the same entries with the same seeds, and its headline and per-family numbers are logged
-to the tracker as metrics at the snapshot's training step.
+to the tracker as metrics at the snapshot's training step, and, with an output folder, written as one CSV
+row per snapshot (``curve.csv``: ``step``, then ``<family>/<metric>``), the file ``dvc plots show`` reads.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
+import pandas as pd
+
+from lvla.artifacts import atomic_path
 from lvla.diagnose.summary import progress
 from lvla.tracking import Tracker
 
@@ -60,3 +64,11 @@ def curve(
         if on_row is not None:
             on_row(step, summary)
     return dict(sorted(out.items()))
+
+
+def write_curve_csv(rows: Mapping[int, dict], path: Path) -> Path:
+    """One row per snapshot step: ``step`` and every :func:`curve_metrics` column (empty where a step lacks one)."""
+    frame = pd.DataFrame([{"step": step} | curve_metrics(summary) for step, summary in sorted(rows.items())])
+    with atomic_path(path) as tmp:
+        frame.to_csv(tmp, index=False, float_format="%.6g")
+    return path

@@ -18,7 +18,7 @@ import numpy as np
 
 from lvla.diagnose import printout
 from lvla.diagnose.closedloop import closed_loop, eval_match
-from lvla.diagnose.curve import curve
+from lvla.diagnose.curve import curve, write_curve_csv
 from lvla.diagnose.harness import harness
 from lvla.diagnose.inputs import Inputs, entry_subset, formulas_by_trajectory, load_for_diagnosis, read_inputs
 from lvla.diagnose.openloop import openloop, pick_frames
@@ -223,5 +223,6 @@ def diagnose_curve(
     result = {"method": method, "snapshots": [str(p) for p in snapshots], "curve": rows}
     path = write(result, out, "curve")
     if path:
-        echo(f"wrote {path}")
+        table = write_curve_csv(rows, Path(out) / "curve.csv")  # for `dvc plots show <out>/curve.csv -x step`
+        echo(f"wrote {path} and {table}")
     return result
