@@ -1,0 +1,4 @@
+train:
+  objectives:
+    flow_matching:
+      noise_draws: 4

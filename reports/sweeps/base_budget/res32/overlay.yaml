@@ -1,0 +1,2 @@
+render:
+  resolution: 32
