@@ -14,7 +14,7 @@ import yaml
 from lvla import config
 from lvla.artifacts import write_parquet
 from lvla.cli import main
-from lvla.commands.common import ARTIFACT_DEFAULTS, DIAGNOSE_DEFAULTS, SUPERVISION_PAIRS
+from lvla.commands.common import ARTIFACT_DEFAULTS, COVERAGE_ROBUSTNESS, DIAGNOSE_DEFAULTS, SUPERVISION_PAIRS
 from lvla.crate.model import Trajectory
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, trajectories_table
 from lvla.curate.tables import DEMOS_SCHEMA, ENTRIES_SCHEMA, PAIRS_SCHEMA
@@ -53,6 +53,7 @@ def test_diagnose_defaults_are_where_dvc_yaml_puts_them():
     paths = yaml.safe_load((ROOT / "dvc.yaml").read_text())["vars"][0]["art"]
     assert all(paths[name] == default for name, default in DIAGNOSE_DEFAULTS.items())
     assert paths["pairs"] == SUPERVISION_PAIRS
+    assert paths["robustness"] == COVERAGE_ROBUSTNESS
     assert not set(DIAGNOSE_DEFAULTS) & set(ARTIFACT_DEFAULTS)
 
 

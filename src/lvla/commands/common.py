@@ -30,6 +30,7 @@ DIAGNOSE_DEFAULTS = {
     "eval": "artifacts/eval",
 }
 SUPERVISION_PAIRS = "artifacts/curate/pairs.parquet"
+COVERAGE_ROBUSTNESS = "artifacts/monitor/robustness.parquet"
 
 
 def scene_warehouses(params: config.Params) -> list:

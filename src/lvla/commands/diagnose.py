@@ -1,4 +1,4 @@
-"""`lvla diagnose policy|curve|supervision|crate`: measurements of a trained policy, the curated data and CRATE."""
+"""`lvla diagnose policy|curve|supervision|coverage|crate`: measurements of a policy, the curated data and CRATE."""
 
 from __future__ import annotations
 
@@ -120,6 +120,44 @@ def _supervision(args: argparse.Namespace) -> int:
     return 0
 
 
+def _coverage(args: argparse.Namespace) -> int:
+    """`lvla diagnose coverage`: what rule F's per-group cap keeps of the (group, φ) combinations F and G admit."""
+    from lvla.artifacts import read_table, write_json
+    from lvla.crate.tables import TRAJECTORIES_SCHEMA, starts_frame
+    from lvla.curate.construct import CurateConfig
+    from lvla.diagnose.coverage import admitted, cap_table, coverage_lines
+    from lvla.monitor.tables import ROBUSTNESS_SCHEMA
+    from lvla.scenes.tables import read_warehouses
+    from lvla.stl.tables import BANK_SCHEMA
+
+    caps = _caps(args.caps)
+    params = config.load(args.params)
+    spec = CurateConfig.from_params(params.curate)
+    columns = ["traj_id", "env_id", "task_id", "n_samples", "position"]
+    rollouts = starts_frame(read_table(Path(args.trajectories), TRAJECTORIES_SCHEMA, "crate", columns=columns))
+    regions = {e: w.start_box for e, w in read_warehouses(Path(args.envs)).items()}
+    robustness = read_table(Path(args.robustness), ROBUSTNESS_SCHEMA, "monitor").to_pandas()
+    bank = read_table(Path(args.bank), BANK_SCHEMA, "formulas").to_pandas()
+    train_ids = bank.loc[bank["split"] == "train", "formula_id"].to_numpy()
+    labelled, paired = admitted(rollouts, regions, robustness, train_ids, spec)
+    lengths = rollouts.set_index("traj_id")["n_samples"]
+    rows = cap_table(labelled, paired, lengths, caps, spec.window_stride, params.seed)
+    print("\n".join(coverage_lines(rows, params.curate.max_formulas_per_group)))
+    if args.out:
+        write_json({"caps": rows}, Path(args.out) / "coverage.json")
+    return 0
+
+
+def _caps(text: str) -> list[int]:
+    try:
+        caps = [int(c) for c in text.split(",") if c.strip()]
+    except ValueError:
+        caps = []
+    if not caps or min(caps) < 0:
+        raise ParamsError(f"--caps: {text!r} is not a comma-separated list of counts >= 0 (0: no cap), e.g. 6,24,0")
+    return caps
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """The `diagnose` sub-commands and their options (paths default to dvc.yaml's)."""
     what = sub.add_parser("diagnose", help="diagnostics of a trained policy (measurement only)").add_subparsers(
@@ -170,6 +208,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     }.items():
         data.add_argument(f"--{name}", default=default, help=f"(default: {default})")
     data.set_defaults(func=_supervision)
+    cover = what.add_parser("coverage", help="curated data alone: the (group, φ) combinations each per-group cap keeps")
+    cover.add_argument("--params", default="params.yaml")
+    cover.add_argument(
+        "--caps", default="6,12,24,48,0", help="per-group caps to compare, 0: none (default: %(default)s)"
+    )
+    cover.add_argument("--out", help="folder for coverage.json (default: print only)")
+    for name, default in {
+        "trajectories": common.ARTIFACT_DEFAULTS["trajectories"],
+        "envs": common.ARTIFACT_DEFAULTS["envs"],
+        "robustness": common.COVERAGE_ROBUSTNESS,
+        "bank": common.DIAGNOSE_DEFAULTS["bank"],
+    }.items():
+        cover.add_argument(f"--{name}", default=default, help=f"(default: {default})")
+    cover.set_defaults(func=_coverage)
     crate = what.add_parser("crate", help="how exactly CRATE's QPs were solved; how far two crate outputs lie apart")
     crate.add_argument("--params", default="params.yaml")
     crate.add_argument(
