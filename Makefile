@@ -39,7 +39,7 @@ $(STAMP): requirements.txt constraints.txt pyproject.toml
 	$(BIN)/pip install --quiet -r requirements.txt -c constraints.txt
 	$(BIN)/pip install --quiet --no-deps rtamt==0.4.10
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
-	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, torch_geometric, _ruamel_yaml, lvla; assert not torch.version.cuda"
+	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, _ruamel_yaml, lvla; assert not torch.version.cuda"
 	touch $@
 
 # DVC keeps every cache inside the project and sends no analytics. The site cache is also set as an

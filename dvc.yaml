@@ -24,6 +24,7 @@ vars:
       models: artifacts/models
       snapshots: artifacts/snapshots
       train_metrics: reports/metrics/train
+      train_plots: reports/plots/train
       train_state: artifacts/train_state
       eval: artifacts/eval
       eval_metrics: reports/metrics
@@ -32,6 +33,7 @@ vars:
       figures: reports/figures
       report_readme: reports/README.md
       paired: reports/paired_comparisons.json
+      rates: reports/plots/rates.csv
 
 stages:
   formulas:
@@ -248,7 +250,7 @@ stages:
         --envs ${art.envs} --tasks ${art.tasks} --bank ${art.bank} --demos ${art.demos} --pairs ${art.pairs}
         --init ${item.init_artifact} --stl-encoder ${item.encoder_artifact} --encoder ${art.encoder}
         --checkpoint ${art.models}/${key}.pt --snapshots ${art.snapshots}/${key}
-        --metrics ${art.train_metrics}/${key}.json
+        --metrics ${art.train_metrics}/${key}.json --history ${art.train_plots}/${key}.csv
         --state ${art.train_state}/${key}.pt
       deps:
         - pipeline/_common.py
@@ -282,6 +284,7 @@ stages:
         - src/lvla/stl/tables.py
         - src/lvla/train/data.py
         - src/lvla/train/ema.py
+        - src/lvla/train/history.py
         - src/lvla/train/huber.py
         - src/lvla/train/loop.py
         - src/lvla/train/losses.py
@@ -312,6 +315,11 @@ stages:
         - ${art.snapshots}/${key}
       metrics:
         - ${art.train_metrics}/${key}.json:
+            cache: false
+      plots:
+        - ${art.train_plots}/${key}.csv:  # the loss per logged step: `dvc plots show`, `dvc plots diff`
+            x: step
+            y: loss
             cache: false
 
   eval:
@@ -382,7 +390,7 @@ stages:
       python pipeline/report.py --paper ${art.paper} --eval ${art.eval} --entries ${art.entries}
       --stats ${art.curate_stats} --trajectories ${art.trajectories} --bank ${art.bank} --envs ${art.envs}
       --tasks ${art.tasks} --tables ${art.tables} --figures ${art.figures} --readme ${art.report_readme}
-      --paired ${art.paired}
+      --paired ${art.paired} --rates ${art.rates}
     deps:
       - pipeline/_common.py
       - pipeline/report.py
@@ -397,6 +405,7 @@ stages:
       - src/lvla/report/figures.py
       - src/lvla/report/flight.py
       - src/lvla/report/plotting.py
+      - src/lvla/report/rates.py
       - src/lvla/report/readme.py
       - src/lvla/report/summary.py
       - src/lvla/report/tables.py
@@ -433,3 +442,27 @@ stages:
     metrics:
       - ${art.paired}:
           cache: false
+      - ${art.rates}:               # every method's rates per split: the top-level plots below draw it
+          cache: false
+
+# `dvc plots show` / `dvc plots diff`: every method's rates per split (the report stage's reports/plots/rates.csv,
+# template .dvc/plots/rates_by_split.json) and, from the train stages, each method's loss per logged step.
+plots:
+  - STL Sat (%) per method and split:
+      template: rates_by_split
+      x: stl_sat
+      x_label: STL Sat (%)
+      y:
+        reports/plots/rates.csv: method
+  - NL task (%) per method and split:
+      template: rates_by_split
+      x: nl_task
+      x_label: NL task (%)
+      y:
+        reports/plots/rates.csv: method
+  - Collisions (%) per method and split:
+      template: rates_by_split
+      x: collision
+      x_label: collisions (%)
+      y:
+        reports/plots/rates.csv: method

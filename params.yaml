@@ -85,7 +85,8 @@ sim:                         # the closed-loop simulator (used by render's headi
   max_substep: 0.05          # m: collision checks along a kinematic step
 
 render:                      # stage `render`: egocentric + room-view frames of every demonstration
-  resolution: 64             # px, square
+  resolution: 32             # px, square (ours, issue 31: 64 px cost a step 1.67x more for no measured skill at
+                             # lr 2e-3; reports/sweeps/base_budget.md)
   stride: 10                 # a frame pair every 10 steps (1 s) of a flight
   hover_stride: 30           # and every 30 steps of its hover phase, to the episode's end (monitor.episode_steps)
   shard_size: 50             # trajectories per output file
@@ -176,7 +177,8 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     snapshots: 5             # copies of the weights every 20 % of training (`lvla diagnose curve`)
     precision: fp32          # fp32 | bf16 autocast (`lvla bench policy` prints both)
   objectives:                # per objective: train@<method> depends only on its method's objective
-    flow_matching: {}
+    flow_matching:
+      noise_draws: 1         # ours: flow draws (ε, t) per context on one prefix encoding (openpi: 1)
     smooth:
       beta: 10.0             # inverse temperature of the smooth robustness ρ̃
     ipo:
@@ -194,14 +196,15 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     # large step and batch, then a second cosine cycle at train.common's lr and batch, where the first has flattened
     base_scratch:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 2500, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
+       encoder: pretrained, steps: 7000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {lr: 0.001, batch_size: 64}}   # 2500 steps: issue 31's 100-minute budget (9000 were chosen on Seen, e6)
+       optim: {lr: 0.002, batch_size: 64}}   # lr 2e-3 chosen on Seen (reports/sweeps/base_budget.md); 7000 steps: issue 31's
+                                             # 150-minute step at 32 px (9000 were chosen on Seen, e6)
     base:
       {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
+       encoder: pretrained, steps: 2500, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}   # 1000 steps: the budget (8000 were chosen on Seen, e7: Seen NL task 81.7 % -> 90.0 %)
+       optim: {}}   # 2500 steps: the budget (8000 were chosen on Seen, e7: Seen NL task 81.7 % -> 90.0 %)
     # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 400 steps for
     # issue 31's budget (2000 were chosen on Seen for stl_sft: NL task 70.0 % at 600 steps, 80.0 % at 2000;
     # reports/sweeps/stl_sft.md). Stage 2: 200 steps (1000 chosen on Seen).

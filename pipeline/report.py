@@ -16,6 +16,7 @@ from lvla.evaluate.tables import ROLLOUTS_SCHEMA, rollouts_path, swapped_path
 from lvla.report import figures
 from lvla.report.conditioning import conditioning_frame, write_conditioning
 from lvla.report.flight import flight_frame, write_flight
+from lvla.report.rates import rates_frame, write_rates
 from lvla.report.readme import report_readme
 from lvla.report.summary import dataset_counts, paired_comparisons
 from lvla.report.tables import (
@@ -45,6 +46,7 @@ PATHS = (
     "figures",
     "readme",
     "paired",
+    "rates",
 )
 
 
@@ -79,6 +81,7 @@ def report(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     written += write_conditioning(cond, io.tables)
     flight = flight_frame(rollouts)
     written += write_flight(flight, io.tables)
+    written.append(write_rates(rates_frame(metrics), io.rates))  # every method and split, for `dvc plots`
     paired = paired_comparisons(
         rollouts,
         params.report.comparisons,

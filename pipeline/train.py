@@ -18,6 +18,7 @@ from lvla.models.processor import Processor
 from lvla.seeds import derive_seed
 from lvla.tracking import Tracker
 from lvla.train.data import bc_samples, fit_normalizer, read_d_plus, read_demonstrations, split_pairs
+from lvla.train.history import write_history
 from lvla.train.loop import LoopConfig, fingerprint, train_loop
 from lvla.train.methods import MethodConfig, build_policy, method_policy_config
 from lvla.train.objectives import ObjectiveConfig, preference_fractions, step_for
@@ -37,6 +38,7 @@ PATHS = (
     "checkpoint",
     "snapshots",
     "metrics",
+    "history",
     "state",
 )
 
@@ -101,13 +103,15 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     def snapshot(at: int, weights: dict) -> None:
         save_weights(snapshot_path(io.snapshots, at), weights, cfg, normalizer, extra | {"step": at})
 
-    final = train_loop(policy, step, loop, tracker, seed, io.state, resume, f"train@{io.key}", snapshot)
+    trained = train_loop(policy, step, loop, tracker, seed, io.state, resume, f"train@{io.key}", snapshot)
+    final = trained.last
     metrics |= {k: v for k, v in final.items() if k != "samples_per_s"} | {"steps": method.steps}
     if reference is not None:
         after = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
         metrics |= {f"held_out_{k}_after": v for k, v in after.items()}
     save_policy(io.checkpoint, policy.cpu(), normalizer, extra=extra)
     write_json(metrics, io.metrics)  # results only: run timings are in MLflow and in `lvla timings`
+    write_history(trained.history, io.history)  # the loss per logged step, for `dvc plots`
     tracker.log_artifact(io.checkpoint)
     tracker.log_dict(metrics, "final_metrics.json")
     return f"{method.steps} steps, final loss {final.get('loss', float('nan')):.4f}"

@@ -377,8 +377,11 @@ class TrainCommonParams(ParamsSection):
 
 
 class FlowMatchingParams(ParamsSection):
-    """Conditional flow matching has no settings beyond ``train.common`` (its section exists so every
-    method's stage depends on exactly ``train.objectives.<its objective>``)."""
+    """Conditional flow matching (stages whose method has ``objective: flow_matching``)."""
+
+    # ours: flow draws (ε, t) per sampled context, the prefix encoded once for all of them (openpi draws one);
+    # the expert is 15 % of a step, so more draws per context buy a lower-variance gradient cheaply
+    noise_draws: int = Field(ge=1)
 
 
 class SmoothParams(ParamsSection):

@@ -81,6 +81,25 @@ def test_the_whole_chain_writes_every_table_and_figure(pipeline):
     assert "Does erratic flight buy satisfaction?" in readme and (root / "reports/tables/flight.md").is_file()
 
 
+def test_dvc_plots_draws_every_method_s_rates_and_every_training_curve(pipeline):
+    repo, _ = pipeline
+    shown = json.loads(repo.dvc("plots", "show", "--json").stdout)
+    assert not shown.get("errors"), shown.get("errors")
+    methods = _methods(repo)
+    curves = {f"reports/plots/train/{m}.csv" for m in methods}
+    assert curves <= set(shown["data"]), sorted(shown["data"])
+    for method in methods:  # one row per logged step, the last the final step
+        history = pd.read_csv(repo.path / f"reports/plots/train/{method}.csv")
+        steps = repo.params()["train"]["methods"][method]["steps"]
+        assert history.columns[0] == "step" and {"loss", "flow_matching_loss", "lr"} <= set(history.columns)
+        assert history.step.is_monotonic_increasing and history.step.iloc[-1] == steps
+    rates = pd.read_csv(repo.path / "reports/plots/rates.csv")
+    assert len(rates) == 3 * len(methods) and set(rates.split) == {"Seen", "Unseen Parameter", "Unseen Structure"}
+    for title in ("STL Sat (%)", "NL task (%)", "Collisions (%)"):
+        (plot,) = shown["data"][f"{title} per method and split"]
+        assert len(plot["content"]["data"]["values"]) == len(rates)
+
+
 def test_a_second_repro_does_nothing(pipeline):
     assert not ran(pipeline[0].dvc("repro"))
 

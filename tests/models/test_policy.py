@@ -95,6 +95,18 @@ def test_one_prefix_for_several_chunks_equals_a_forward_pass_each():
     torch.testing.assert_close(neg, want_neg, rtol=0, atol=0)
 
 
+@pytest.mark.parametrize(("spec", "location"), VARIANTS)
+def test_several_flow_draws_per_context_equal_one_forward_pass_each(spec, location):
+    cfg = replace(SMALL, spec_input=spec, spec_location=location)
+    policy = Policy(cfg).eval()
+    batch, draws = _batch(cfg), 2
+    noise, time = _fixed(cfg, b=3 * draws)
+    got = policy.flow_losses_drawn(batch, noise, time, draws)
+    for j in range(draws):  # row b * draws + j is context b's j-th draw
+        want, _ = policy(batch, reduction="none", noise=noise[j::draws], time=time[j::draws])
+        torch.testing.assert_close(got[j::draws], want, rtol=1e-6, atol=1e-7)
+
+
 @pytest.mark.parametrize("per_token", [1, 2, 8])
 def test_action_tokens_carry_consecutive_actions(per_token):
     cfg = replace(SMALL, actions_per_token=per_token)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from lvla.models.stl_encoder import STLEncoder
+from lvla.models.stl_encoder import GCNLayer, STLEncoder, mean_pool
 from lvla.models.trajectory_encoder import RobustnessHead, TrajectoryEncoder
 from lvla.stl.graph import OPERATORS, feature_dim, graph_tensors, to_batch
 from tests.defaults import encoder_config
@@ -25,6 +25,24 @@ FORMULAS = [
 def encoder() -> STLEncoder:
     torch.manual_seed(0)
     return STLEncoder(encoder_config(width=32, layers=3, out_dim=16)).eval()
+
+
+def test_a_gcn_layer_by_hand():
+    # a root 0 with operands 1 and 2 (edges child -> parent); in-degrees with self loops d = (3, 1, 1)
+    layer = GCNLayer(1)
+    with torch.no_grad():
+        layer.lin.weight.fill_(2.0)
+        layer.bias.fill_(0.5)
+    h = torch.tensor([[1.0], [2.0], [4.0]])
+    out = layer(h, torch.tensor([[1, 2], [0, 0]]))
+    root = 2 * 1 / 3 + 2 * 2 / 3**0.5 + 2 * 4 / 3**0.5 + 0.5  # its own message over d_0, each operand's over √(d_0 d_j)
+    torch.testing.assert_close(out, torch.tensor([[root], [2 * 2 + 0.5], [2 * 4 + 0.5]]))
+
+
+def test_the_mean_pool_of_each_graph_by_hand():
+    h = torch.tensor([[1.0, 0.0], [2.0, 2.0], [4.0, 1.0], [8.0, 3.0]])
+    pooled = mean_pool(h, torch.tensor([0, 0, 1, 1]), num_graphs=3)  # graph 2 has no node: zeros
+    torch.testing.assert_close(pooled, torch.tensor([[1.5, 1.0], [6.0, 2.0], [0.0, 0.0]]))
 
 
 def test_output_shape_for_formulas_of_different_sizes(encoder: STLEncoder):

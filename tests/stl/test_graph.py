@@ -43,9 +43,18 @@ def test_single_predicate_has_no_edges():
     assert x.shape[0] == 1 and edges.shape == (2, 0) and edges.dtype == torch.long
 
 
-def test_batch_for_torch_geometric():
+def test_a_batch_stacks_the_nodes_and_offsets_the_edges():
     batch = to_batch(["x >= 1.0", "eventually[0:3]((x >= 1.0) and (y <= 2.0))"])
     assert batch.num_graphs == 2
     assert batch.x.shape == (5, feature_dim(3))
     assert batch.batch.tolist() == [0, 1, 1, 1, 1]
-    assert batch.edge_index.max().item() == 4
+    # the second graph's nodes are rows 1..4: "and" (2) -> "eventually" (1), its operands (3, 4) -> "and" (2)
+    assert batch.edge_index.tolist() == [[2, 3, 4], [1, 2, 2]]
+    assert torch.equal(batch.x[1:], graph_tensors("eventually[0:3]((x >= 1.0) and (y <= 2.0))")[0])
+    moved = batch.to("cpu")
+    assert moved.num_graphs == 2 and torch.equal(moved.edge_index, batch.edge_index)
+
+
+def test_an_empty_batch_has_no_nodes_and_no_graphs():
+    batch = to_batch([])
+    assert batch.num_graphs == 0 and batch.batch.shape == (0,) and batch.edge_index.shape == (2, 0)

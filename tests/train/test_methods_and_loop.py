@@ -94,19 +94,23 @@ def _run(tmp_path, steps, crash_at=None):
         return flow_matching_step(policy, processor, demos, samples, s, generator, torch.device("cpu"))
 
     settings = loop_config(steps, lr=1e-3, warmup=2, save_every=3, log_every=1)
-    train_loop(policy, step, settings, NullTracker(), 0, tmp_path / "state.pt", "fp", "t")
-    return policy
+    trained = train_loop(policy, step, settings, NullTracker(), 0, tmp_path / "state.pt", "fp", "t")
+    return policy, trained
 
 
 def test_a_killed_run_resumes_and_ends_where_an_uninterrupted_one_does(tmp_path):
-    straight = _run(tmp_path / "a", 8)
+    straight, straight_run = _run(tmp_path / "a", 8)
     with pytest.raises(KeyboardInterrupt):
         _run(tmp_path / "b", 8, crash_at=5)  # killed after the state at step 3 was saved
     assert (tmp_path / "b" / "state.pt").is_file()
-    resumed = _run(tmp_path / "b", 8)
+    resumed, resumed_run = _run(tmp_path / "b", 8)
     assert not (tmp_path / "b" / "state.pt").exists()
     for key, value in straight.state_dict().items():
         assert torch.equal(resumed.state_dict()[key], value), key
+    # the learning curve survives the kill: every step logged once, in order, as in the uninterrupted run
+    assert [row["step"] for row in resumed_run.history] == list(range(1, 9))
+    assert resumed_run.history == straight_run.history
+    assert "samples_per_s" not in resumed_run.history[0] and resumed_run.last["loss"] == resumed_run.history[-1]["loss"]
 
 
 def test_a_state_from_other_inputs_is_ignored(tmp_path, capsys):

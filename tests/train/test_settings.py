@@ -45,3 +45,12 @@ def test_a_method_can_set_an_optional_objective_key_back_to_null():
     data["train"]["methods"]["logic_vla"]["optim"] = {"lr": None}
     with pytest.raises(config.ParamsError, match="optim.lr"):
         config.validate(data)
+
+
+def test_flow_draws_per_context_are_read_for_flow_matching_methods_only():
+    data = copy.deepcopy(PARAMS.model_dump(mode="json"))
+    data["train"]["objectives"]["flow_matching"]["noise_draws"] = 3
+    data["train"]["methods"]["base"]["optim"] = {"noise_draws": 2}
+    train = config.validate(data).train
+    draws = {name: ObjectiveConfig.from_params(train, name).noise_draws for name in ("base", "stl_sft", "smooth_1x")}
+    assert draws == {"base": 2, "stl_sft": 3, "smooth_1x": 1}  # the smooth objective draws once, as before

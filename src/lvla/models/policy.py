@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
+from functools import partial
 from typing import Any
 
 import torch
@@ -225,6 +226,23 @@ class Policy(nn.Module):
             v = self.velocity(cache, noisy_actions(actions, noise, time), time)
             out.append((v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2)))
         return out
+
+    def flow_losses_drawn(
+        self, batch: dict[str, Any], noise: torch.Tensor, time: torch.Tensor, draws: int
+    ) -> torch.Tensor:
+        """Per-draw flow-matching losses (B · draws,) of ``batch["actions"]`` (B, K, 3) under ``draws`` flow draws
+        per context, row b · draws + j the j-th draw of context b; the prefix is encoded once per context and its
+        keys and values repeated for the expert, so a draw costs only the expert's forward and backward."""
+        cache = self.encode_prefix(batch)
+        repeat = partial(torch.repeat_interleave, repeats=draws, dim=0)
+        drawn = {
+            "kv": [(repeat(k), repeat(v)) for k, v in cache["kv"]],
+            "mask": repeat(cache["mask"]),
+            "expert_spec": None if cache["expert_spec"] is None else repeat(cache["expert_spec"]),
+        }
+        actions = repeat(batch["actions"])
+        v = self.velocity(drawn, noisy_actions(actions, noise, time), time)
+        return (v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2))
 
     @torch.no_grad()
     def sample_actions(self, batch: dict[str, Any], noise: torch.Tensor | None = None) -> torch.Tensor:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -22,10 +22,7 @@ from lvla.models.policy import PolicyConfig
 from lvla.models.scene import SceneTokens, scene_batch
 from lvla.models.tokenizer import Tokenizer
 from lvla.scenes.model import Warehouse
-from lvla.stl.graph import to_data
-
-if TYPE_CHECKING:
-    from torch_geometric.data import Batch
+from lvla.stl.graph import Graph, GraphBatch, batch_graphs, graph_tensors
 
 
 def _tensor(values: np.ndarray, like: torch.Tensor) -> torch.Tensor:
@@ -118,17 +115,15 @@ class Processor:
         self.tokenizer = Tokenizer(signals)
         if len(self.tokenizer) > cfg.vocab_size:
             raise ValueError(f"the tokenizer has {len(self.tokenizer)} tokens, more than vocab_size={cfg.vocab_size}")
-        self._graphs: dict[str, object] = {}
+        self._graphs: dict[str, Graph] = {}
         self._scenes: dict[int, SceneTokens] = {}
 
-    def graphs(self, formulas: Sequence[str]) -> Batch:
-        """The formulas' syntax graphs as one Batch (each formula's graph is built once and cached)."""
-        from torch_geometric.data import Batch
-
+    def graphs(self, formulas: Sequence[str]) -> GraphBatch:
+        """The formulas' syntax graphs as one batch (each formula's graph is built once and cached)."""
         for f in formulas:
             if f not in self._graphs:
-                self._graphs[f] = to_data(f, self.signals)
-        return Batch.from_data_list([self._graphs[f] for f in formulas])
+                self._graphs[f] = graph_tensors(f, self.signals)
+        return batch_graphs([self._graphs[f] for f in formulas])
 
     def scene(self, warehouse: Warehouse) -> SceneTokens:
         """The asset tokens of ``warehouse`` (built once per warehouse and cached)."""

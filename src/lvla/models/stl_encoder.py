@@ -16,19 +16,16 @@ The raw features mix units, so the module rescales them itself before the first 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import torch
 from torch import nn
-from torch_geometric.nn import GCNConv, global_mean_pool
 
-from lvla.stl.graph import OPERATORS, feature_dim, to_batch
+from lvla.stl.graph import OPERATORS, GraphBatch, feature_dim, to_batch
 from lvla.stl.syntax import Formula
-
-if TYPE_CHECKING:
-    from torch_geometric.data import Batch
 
 _K = len(OPERATORS)  # column of t_s; t_e follows, then the signal code, the threshold and α
 
@@ -42,7 +39,7 @@ class EncoderConfig:
     width: int
     """Hidden width of the input projection and of every GCN layer."""
     layers: int
-    """Number of GCNConv message-passing rounds (child → parent)."""
+    """Number of GCN message-passing rounds (child → parent)."""
     out_dim: int
     """Dimension of the formula embedding E_STL(φ)."""
     time_scale: float
@@ -63,11 +60,42 @@ class EncoderConfig:
         )
 
 
+class GCNLayer(nn.Module):
+    """One graph convolution (Kipf & Welling): h'_i = b + Σ_j (d_i d_j)^(-1/2) W h_j over the edges j → i of
+    ``edge_index`` and the self loop i → i, d_i the in-degree of i counting its self loop.
+
+    Its weight (glorot-uniform) and bias (zeros) are named ``lin.weight`` and ``bias``, the names torch-geometric's
+    ``GCNConv`` gives them, so an encoder trained before this layer was ours loads unchanged."""
+
+    def __init__(self, width: int) -> None:
+        super().__init__()
+        self.lin = nn.Linear(width, width, bias=False)
+        self.bias = nn.Parameter(torch.zeros(width))
+        bound = math.sqrt(6.0 / (2 * width))
+        nn.init.uniform_(self.lin.weight, -bound, bound)
+
+    def forward(self, h: torch.Tensor, edge_index: torch.Tensor) -> torch.Tensor:
+        loops = torch.arange(h.shape[0], device=h.device)
+        source = torch.cat([edge_index[0], loops])
+        target = torch.cat([edge_index[1], loops])
+        degree = torch.zeros(h.shape[0], device=h.device).index_add_(0, target, torch.ones_like(target, dtype=h.dtype))
+        scale = degree.rsqrt()
+        messages = self.lin(h)[source] * (scale[source] * scale[target])[:, None]
+        return torch.zeros_like(messages[: h.shape[0]]).index_add_(0, target, messages) + self.bias
+
+
+def mean_pool(h: torch.Tensor, batch: torch.Tensor, num_graphs: int) -> torch.Tensor:
+    """(num_graphs, width): the mean of every graph's node rows (a graph without nodes gives zeros)."""
+    sums = torch.zeros(num_graphs, h.shape[1], dtype=h.dtype, device=h.device).index_add_(0, batch, h)
+    counts = torch.zeros(num_graphs, dtype=h.dtype, device=h.device).index_add_(0, batch, torch.ones_like(h[:, 0]))
+    return sums / counts.clamp(min=1)[:, None]
+
+
 class STLEncoder(nn.Module):
     """E_STL: a batch of syntax graphs → one embedding per formula, shape (B, out_dim).
 
-    Input Linear (feature_dim → width) and GELU, then ``layers`` × [GCNConv (width → width, self loops,
-    symmetric normalisation) and GELU], ``global_mean_pool`` over each graph's nodes, and an output
+    Input Linear (feature_dim → width) and GELU, then ``layers`` × [:class:`GCNLayer` (width → width, self
+    loops, symmetric normalisation) and GELU], :func:`mean_pool` over each graph's nodes, and an output
     Linear (width → out_dim).
     """
 
@@ -80,7 +108,7 @@ class STLEncoder(nn.Module):
         self.cfg = cfg
         self.in_dim = feature_dim(cfg.n_signals)
         self.input = nn.Linear(self.in_dim, cfg.width)
-        self.convs = nn.ModuleList(GCNConv(cfg.width, cfg.width, add_self_loops=True) for _ in range(cfg.layers))
+        self.convs = nn.ModuleList(GCNLayer(cfg.width) for _ in range(cfg.layers))
         self.act = nn.GELU()
         self.output = nn.Linear(cfg.width, cfg.out_dim)
 
@@ -103,10 +131,10 @@ class STLEncoder(nn.Module):
         h = self.act(self.input(self.normalise(x)))
         for conv in self.convs:
             h = self.act(conv(h, edge_index))
-        return self.output(global_mean_pool(h, batch, size=num_graphs))
+        return self.output(mean_pool(h, batch, num_graphs))
 
-    def forward(self, batch: Batch) -> torch.Tensor:
-        """A torch_geometric ``Batch`` (x (V, feature_dim), edge_index (2, E), batch (V,)) → (B, out_dim)."""
+    def forward(self, batch: GraphBatch) -> torch.Tensor:
+        """A :class:`~lvla.stl.graph.GraphBatch` (x (V, feature_dim), edge_index (2, E), batch (V,)) → (B, out_dim)."""
         return self.embed(batch.x, batch.edge_index, batch.batch, batch.num_graphs)
 
     def encode(self, formulas: Sequence[str | Formula], signals: Sequence[str]) -> torch.Tensor:

@@ -1,4 +1,4 @@
-"""The syntax graph G_φ = (V_φ, E_φ) of the Logic Encoder, as torch-geometric data.
+"""The syntax graph G_φ = (V_φ, E_φ) of the Logic Encoder, and many of them as one :class:`GraphBatch`.
 
 One node per operator and per predicate (a predicate ``g ⋈ c`` is a single leaf), edges
 directed from each operand to its parent (child → parent, as in TeLoGraF), nodes in
@@ -12,20 +12,21 @@ pre-order so node 0 is the root. Node features, in this column order:
 * s_v: +1 at the predicate's signal, -1 elsewhere; all -1 for non-predicate nodes.
 * c_v: the predicate threshold, 0 for non-predicate nodes.
 * α_v: kept as the paper's bookkeeping field, always -1.
+
+A batch stacks the graphs' nodes and offsets their edges, as torch-geometric's ``Batch`` lays them out
+(``x``, ``edge_index``, ``batch``, ``num_graphs``); the encoder needs nothing more, and the library's import
+(≈ 5 s here, most of it ``torch._dynamo``) fell on every stage and command that builds a policy.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import torch
 
 from lvla.stl.parser import parse
 from lvla.stl.syntax import Always, And, Eventually, Formula, Implies, Not, Or, Predicate, Until, children
-
-if TYPE_CHECKING:
-    from torch_geometric.data import Batch, Data
 
 OPERATORS: tuple[str, ...] = ("and", "or", "not", "implies", "eventually", "always", "until", "le", "ge")
 _KIND = {
@@ -79,16 +80,36 @@ def graph_tensors(
     return x, edge_index
 
 
-def to_data(formula: Formula | str, signals: Sequence[str] = ("x", "y", "z")) -> Data:
-    """A ``torch_geometric.data.Data`` with ``x`` and ``edge_index``."""
-    from torch_geometric.data import Data
-
-    x, edge_index = graph_tensors(formula, signals)
-    return Data(x=x, edge_index=edge_index, num_nodes=x.shape[0])
+Graph = tuple[torch.Tensor, torch.Tensor]  # (x, edge_index) of one formula, as graph_tensors returns it
 
 
-def to_batch(formulas: Sequence[Formula | str], signals: Sequence[str] = ("x", "y", "z")) -> Batch:
-    """Many formulas as one ``torch_geometric.data.Batch`` (``batch`` maps nodes to formulas)."""
-    from torch_geometric.data import Batch
+@dataclass(frozen=True)
+class GraphBatch:
+    """Graphs side by side: node features ``x`` (V, feature_dim) of every graph in order, ``edge_index`` (2, E)
+    into those rows, ``batch`` (V,) the graph of every node, and the number of graphs."""
 
-    return Batch.from_data_list([to_data(f, signals) for f in formulas])
+    x: torch.Tensor
+    edge_index: torch.Tensor
+    batch: torch.Tensor
+    num_graphs: int
+
+    def to(self, device: torch.device | str) -> GraphBatch:
+        return GraphBatch(self.x.to(device), self.edge_index.to(device), self.batch.to(device), self.num_graphs)
+
+
+def batch_graphs(graphs: Sequence[Graph]) -> GraphBatch:
+    """One batch of ``graphs``: each graph's edges offset by the nodes of the graphs before it."""
+    sizes = [x.shape[0] for x, _ in graphs]
+    offsets = torch.tensor([0, *sizes[:-1]], dtype=torch.long).cumsum(0) if graphs else torch.zeros(0)
+    edges = [e + o for (_, e), o in zip(graphs, offsets.tolist(), strict=True)]
+    return GraphBatch(
+        torch.cat([x for x, _ in graphs]) if graphs else torch.zeros(0, 0),
+        torch.cat(edges, dim=1) if edges else torch.zeros(2, 0, dtype=torch.long),
+        torch.repeat_interleave(torch.arange(len(graphs)), torch.tensor(sizes, dtype=torch.long)),
+        len(graphs),
+    )
+
+
+def to_batch(formulas: Sequence[Formula | str], signals: Sequence[str] = ("x", "y", "z")) -> GraphBatch:
+    """Many formulas as one :class:`GraphBatch` (``batch`` maps nodes to formulas)."""
+    return batch_graphs([graph_tensors(f, signals) for f in formulas])

@@ -1,11 +1,13 @@
 """The shared training loop: AdamW with warm-up and cosine decay, gradient clipping, logging, resuming.
 
 Every ``log_every`` steps the loop logs each loss term, the learning rate, the gradient norm and
-samples per second to the tracker; a tqdm bar shows the current loss. Every ``save_every`` steps it
-writes its whole state (model, optimiser, schedule, the step's random generator, the step) atomically
-to ``state_path``; a killed run restarted with the same fingerprint continues from there and gives
-the same result as an uninterrupted one. A state with another fingerprint (other params, init or
-source code) is ignored: the run restarts cleanly. The state file is deleted when the run finishes.
+samples per second to the tracker, and keeps the same row less the rate (a timing, not a result) in the
+run's history, the learning curve a stage writes for ``dvc plots``; a tqdm bar shows the current loss.
+Every ``save_every`` steps it writes its whole state (model, optimiser, schedule, the step's random
+generator, the step, the history) atomically to ``state_path``; a killed run restarted with the same
+fingerprint continues from there and gives the same result as an uninterrupted one. A state with another
+fingerprint (other params, init or source code) is ignored: the run restarts cleanly. The state file is
+deleted when the run finishes.
 """
 
 from __future__ import annotations
@@ -90,6 +92,14 @@ def lr_factor(step: int, settings: LoopConfig) -> float:
 Snapshot = Callable[[int, dict[str, torch.Tensor]], None]
 
 
+@dataclass(frozen=True)
+class Trained:
+    """What a finished loop reports: the last logged values, and every logged row (``step`` first) in order."""
+
+    last: dict[str, float]
+    history: list[dict[str, float]]
+
+
 def train_loop(
     model: torch.nn.Module,
     step_fn: StepFn,
@@ -100,8 +110,8 @@ def train_loop(
     fingerprint: str,
     desc: str,
     snapshot: Snapshot | None = None,
-) -> dict[str, float]:
-    """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values.
+) -> Trained:
+    """Run ``settings.steps`` optimisation steps of ``step_fn``; returns the last logged values and the history.
 
     With ``ema_decay`` the model ends holding the moving average of its weights; ``snapshot(step, state)``
     receives the (averaged) state dict at every step of :meth:`LoopConfig.snapshot_steps`.
@@ -112,7 +122,7 @@ def train_loop(
     schedule = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda s: lr_factor(s, settings))
     generator = torch.Generator().manual_seed(seed)
     ema = Ema(model, settings.ema_decay) if settings.ema_decay > 0 else None
-    start = _resume(state_path, fingerprint, model, optimizer, schedule, generator, ema)
+    start, history = _resume(state_path, fingerprint, model, optimizer, schedule, generator, ema)
     last: dict[str, float] = {}
     bar = tqdm(
         range(start, settings.steps),
@@ -146,14 +156,15 @@ def train_loop(
                 "samples_per_s": rate,
             }
             tracker.log_metrics(last, step=step + 1)
+            history.append({"step": step + 1} | {k: v for k, v in last.items() if k != "samples_per_s"})
             bar.set_postfix(loss=f"{last['loss']:.4f}")
             clock, seen = time.perf_counter(), 0
         if (step + 1) % settings.save_every == 0 and step + 1 < settings.steps:
-            _save(state_path, fingerprint, step + 1, model, optimizer, schedule, generator, ema)
+            _save(state_path, fingerprint, step + 1, model, optimizer, schedule, generator, ema, history)
     if ema is not None:
         ema.copy_to(model)
     state_path.unlink(missing_ok=True)
-    return last
+    return Trained(last, history)
 
 
 def _save(
@@ -165,6 +176,7 @@ def _save(
     schedule: LRScheduler,
     generator: torch.Generator,
     ema: Ema | None,
+    history: list[dict[str, float]],
 ) -> None:
     state = {
         "fingerprint": fingerprint,
@@ -174,6 +186,7 @@ def _save(
         "schedule": schedule.state_dict(),
         "generator": generator.get_state(),
         "ema": ema.state_dict() if ema is not None else {},
+        "history": history,
     }
     save_checkpoint(state, path)
 
@@ -186,15 +199,16 @@ def _resume(
     schedule: LRScheduler,
     generator: torch.Generator,
     ema: Ema | None,
-) -> int:
-    """The step to start from: a saved state with this fingerprint, else 0 (a stale state is discarded)."""
+) -> tuple[int, list[dict[str, float]]]:
+    """The step to start from and the history up to it: a saved state with this fingerprint, else 0 and none (a
+    stale state is discarded)."""
     if not path.is_file():
-        return 0
+        return 0, []
     state = load_checkpoint(path, "train")
     if state.get("fingerprint") != fingerprint:
         print(f"{path}: saved state is from other params or inputs; starting over", file=sys.stderr)
         path.unlink()
-        return 0
+        return 0, []
     model.load_state_dict(state["model"])
     optimizer.load_state_dict(state["optimizer"])
     schedule.load_state_dict(state["schedule"])
@@ -202,4 +216,4 @@ def _resume(
     if ema is not None:
         ema.load_state_dict(state["ema"])
     print(f"{path}: resuming at step {state['step']}", file=sys.stderr)
-    return int(state["step"])
+    return int(state["step"]), list(state["history"])

@@ -38,6 +38,7 @@ class ObjectiveConfig:
     windows: int | None  # |W_i|
     pairs_per_step: int | None
     window_gap: float | None  # m: W_i only where ‖p⁻_τ − p⁺_τ‖ ≤ this (None: any flight step)
+    noise_draws: int = 1  # flow draws (ε, t) per context in flow matching, on one prefix encoding
 
     @classmethod
     def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
@@ -53,7 +54,9 @@ class ObjectiveConfig:
             if ipo
             else (None,) * 7
         )
-        return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields)
+        fm = objective_settings(train.objectives.flow_matching, method) if method.objective == "flow_matching" else None
+        draws = fm.noise_draws if fm else 1
+        return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields, noise_draws=draws)
 
 
 def _batch(
@@ -103,9 +106,15 @@ def flow_matching_step(
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
     batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, _shift(s, len(rows), generator))
-    noise = _noise(tuple(batch["actions"].shape), generator).to(device)
-    loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
-    return loss, logs, len(rows)
+    if s.noise_draws == 1:
+        noise = _noise(tuple(batch["actions"].shape), generator).to(device)
+        loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
+        return loss, logs, len(rows)
+    m = s.noise_draws
+    noise = _noise((len(rows) * m, *batch["actions"].shape[1:]), generator).to(device)
+    per_sample = policy.flow_losses_drawn(batch, noise, sample_time(len(rows) * m, generator).to(device), m)
+    loss = per_sample.mean()
+    return loss, {"flow_matching_loss": float(loss.detach())}, len(rows)
 
 
 def smooth_step(
