@@ -247,7 +247,7 @@ stages:
     do:
       cmd: >-
         python pipeline/train.py ${key} --frames ${art.frames} --trajectories ${art.trajectories}
-        --envs ${art.envs} --tasks ${art.tasks} --bank ${art.bank} --demos ${art.demos} --pairs ${art.pairs}
+        --envs ${art.envs} --tasks ${art.tasks} --bank ${art.bank} --data ${item.data_artifact}
         --init ${item.init_artifact} --stl-encoder ${item.encoder_artifact} --encoder ${art.encoder}
         --checkpoint ${art.models}/${key}.pt --snapshots ${art.snapshots}/${key}
         --metrics ${art.train_metrics}/${key}.json --history ${art.train_plots}/${key}.csv
@@ -296,8 +296,7 @@ stages:
         - ${art.envs}
         - ${art.tasks}
         - ${art.bank}
-        - ${art.demos}
-        - ${art.pairs}
+        - ${item.data_artifact}
         - ${item.init_artifact}
         - ${item.encoder_artifact}
       params:

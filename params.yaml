@@ -190,20 +190,21 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       window_gap: null       # m: W_i only at steps where ||p- - p+|| <= this (null: any flight step)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
-  methods:                   # *_artifact: the files a method starts from, its DVC deps (checked against init / encoder);
+  methods:                   # *_artifact: the files a method starts from and trains on, its DVC deps (checked against
+                             # init / encoder / data: the base trains on D and so never depends on curate);
                              # optim: the method's own values for keys of train.common or of its objective's section (only its stage reruns)
     # The STL-blind base in two phases on the same demonstrations D (reports/sweeps/base.md): from scratch at a
     # large step and batch, then a second cosine cycle at train.common's lr and batch, where the first has flattened
     base_scratch:
       {objective: flow_matching, data: demonstrations, init: null, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 7000, smooth_weight: 0.0, init_artifact: artifacts/crate/trajectories.parquet,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/crate/trajectories.parquet,
        optim: {lr: 0.002, batch_size: 64}}   # lr 2e-3 chosen on Seen (reports/sweeps/base_budget.md); 7000 steps: issue 31's
                                              # 150-minute step at 32 px (9000 were chosen on Seen, e6)
     base:
       {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
        encoder: pretrained, steps: 2500, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/crate/trajectories.parquet,
        optim: {}}   # 2500 steps: the budget (8000 were chosen on Seen, e7: Seen NL task 81.7 % -> 90.0 %)
     # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 400 steps for
     # issue 31's budget (2000 were chosen on Seen for stl_sft: NL task 70.0 % at 600 steps, 80.0 % at 2000;
@@ -211,48 +212,48 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     stl_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     smooth_1x:
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 400, smooth_weight: 0.5, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {lr: 3.0e-5}}   # chosen on Seen among 3e-4 / 1e-4 / 3e-5 (reports/sweeps/smooth.md)
     smooth_2x:                 # as smooth_1x with λ_ρ doubled, nothing else
       {objective: smooth, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 400, smooth_weight: 1.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {lr: 3.0e-5}}   # chosen on Seen, as smooth_1x's (reports/sweeps/smooth.md)
     logic_vla:
       {objective: ipo, data: pairs, init: stl_sft, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/pairs.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}   # Stage 2 chosen on Seen + held-out pairs (reports/sweeps/logic_vla.md;
                                                 # 1000 steps: the two-phase base's re-sweep)
     sft_random_encoder:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: random, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     prompt_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     prompt_logic_vla:
       {objective: ipo, data: pairs, init: prompt_sft, spec_input: text, spec_location: prefix,
        encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/prompt_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/pairs.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
     action_expert_sft:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 400, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     action_expert_logic_vla:
       {objective: ipo, data: pairs, init: action_expert_sft, spec_input: graph, spec_location: action_expert,
        encoder: pretrained, steps: 200, smooth_weight: 0.0, init_artifact: artifacts/models/action_expert_sft.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/pairs.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
 
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state

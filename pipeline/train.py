@@ -30,8 +30,7 @@ PATHS = (
     "envs",
     "tasks",
     "bank",
-    "demos",
-    "pairs",
+    "data",
     "init",
     "stl_encoder",
     "encoder",
@@ -44,13 +43,17 @@ PATHS = (
 
 
 def _method(params: config.Params, io: SimpleNamespace) -> config.MethodParams:
-    """The method's params, its two input files checked against its ``init`` and ``encoder``."""
+    """The method's params, the files it starts from checked against its ``init`` and ``encoder``; its training
+    data (``data_artifact``) is checked by the reader's schema, or must be D itself for a method trained on D."""
     if io.key not in params.train.methods:
         raise ParamsError(f"train.methods: no method {io.key!r}; known: {sorted(params.train.methods)}")
     m = params.train.methods[io.key]
     init = io.checkpoint.parent / f"{m.init}.pt" if m.init else io.trajectories
     encoder = io.encoder if m.loads_pretrained_encoder else io.trajectories
-    for key, given, wanted in (("init_artifact", io.init, init), ("encoder_artifact", io.stl_encoder, encoder)):
+    checked = [("init_artifact", io.init, init), ("encoder_artifact", io.stl_encoder, encoder)]
+    if m.data == "demonstrations":  # D⁺ and P are the curate stage's tables: their readers check the schema
+        checked.append(("data_artifact", io.data, io.trajectories))
+    for key, given, wanted in checked:
         if Path(given) != Path(wanted):  # the file a method starts from must be its DVC dependency, and only it
             raise ParamsError(f"train.methods.{io.key}.{key}: must be {str(wanted)!r} for this method, got {given}")
     return m
@@ -84,7 +87,7 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     metrics: dict[str, float] = {}
     if method.objective == "ipo":
         held_fraction = objective_settings(params.train.objectives.ipo, m).validation_pairs
-        data, held = split_pairs(io.pairs, params.seed, held_fraction)
+        data, held = split_pairs(io.data, params.seed, held_fraction)
         if len(data) == 0:
             where = f"train.objectives.ipo or train.methods.{io.key}.optim"
             raise ParamsError(f"train: no training pairs; lower validation_pairs ({where})")
@@ -92,7 +95,7 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
         before = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
         metrics |= {f"held_out_{k}_before": v for k, v in before.items()}
     else:
-        data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.demos, demos)
+        data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.data, demos)
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
     resume = fingerprint(params.model_dump(mode="json"), init, loaded_sources(__file__))

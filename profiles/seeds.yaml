@@ -8,22 +8,22 @@ train:
     stl_sft_seed2:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     logic_vla_seed2:
       {objective: ipo, data: pairs, init: stl_sft_seed2, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft_seed2.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/pairs.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
     stl_sft_seed3:
       {objective: flow_matching, data: d_plus, init: base, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 2000, smooth_weight: 0.0, init_artifact: artifacts/models/base.pt,
-       encoder_artifact: artifacts/models/stl_encoder.pt,
+       encoder_artifact: artifacts/models/stl_encoder.pt, data_artifact: artifacts/curate/demos.parquet,
        optim: {}}
     logic_vla_seed3:
       {objective: ipo, data: pairs, init: stl_sft_seed3, spec_input: graph, spec_location: prefix,
        encoder: pretrained, steps: 1000, smooth_weight: 0.0, init_artifact: artifacts/models/stl_sft_seed3.pt,
-       encoder_artifact: artifacts/crate/trajectories.parquet,
+       encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/curate/pairs.parquet,
        optim: {lr: 3.0e-5, window_gap: 1.0}}
 report:
   comparisons:               # the default's three, then each replica pair

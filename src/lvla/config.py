@@ -322,8 +322,9 @@ class PolicyParams(ParamsSection):
 
 class MethodParams(ParamsSection):
     """One compared method (lvla.train.methods). ``init_artifact`` and ``encoder_artifact`` are the files it
-    starts from, its DVC dependencies through the train foreach; the stage checks them against ``init`` and
-    ``encoder`` (a method with no such input names the demonstrations, which every method reads)."""
+    starts from and ``data_artifact`` the file it trains on, its DVC dependencies through the train foreach; the
+    stage checks them against ``init``, ``encoder`` and ``data`` (a method with no such input names the
+    demonstrations, which every method reads). So the STL-blind base does not depend on the curate stage."""
 
     objective: Literal["flow_matching", "smooth", "ipo"]
     data: Literal["demonstrations", "d_plus", "pairs"]
@@ -335,6 +336,7 @@ class MethodParams(ParamsSection):
     smooth_weight: float = Field(ge=0)  # λ_ρ (objective smooth)
     init_artifact: str
     encoder_artifact: str
+    data_artifact: str  # what it trains on: D (crate's trajectories), D⁺ (curate's demos) or P (curate's pairs)
     optim: dict[str, float | int | str | None]  # this method's values of train.common or objective keys
 
     @model_validator(mode="after")

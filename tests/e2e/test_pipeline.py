@@ -7,6 +7,7 @@ import json
 
 import pandas as pd
 import pytest
+import yaml
 
 from tests.e2e.conftest import ran
 from tests.stage_deps import closure, stage_scripts
@@ -98,6 +99,15 @@ def test_dvc_plots_draws_every_method_s_rates_and_every_training_curve(pipeline)
     for title in ("STL Sat (%)", "NL task (%)", "Collisions (%)"):
         (plot,) = shown["data"][f"{title} per method and split"]
         assert len(plot["content"]["data"]["values"]) == len(rates)
+
+
+def test_a_method_depends_on_the_curate_stage_only_through_the_data_it_trains_on(pipeline):
+    lock = yaml.safe_load((pipeline[0].path / "dvc.lock").read_text())["stages"]
+    curated = {out["path"] for out in lock["curate"]["outs"]}
+    for method, spec in pipeline[0].params()["train"]["methods"].items():
+        deps = {dep["path"] for dep in lock[f"train@{method}"]["deps"]}
+        wanted = {spec["data_artifact"]} & curated  # D⁺ or P; nothing for the base, trained on D
+        assert deps & curated == wanted, method  # a curate setting never retrains the base
 
 
 def test_a_second_repro_does_nothing(pipeline):
