@@ -109,6 +109,7 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
   max_start_distance: 0.3    # G: m between the initial states of a pair
   max_pairs_per_positive: 2  # G: nearest admissible violators per satisfying rollout
   window_stride: 10          # action-window starts W_i (a multiple of render.stride)
+  window_horizon: null       # ours: W_i only at steps <= this, where φ decides (null: the whole flight, the paper)
   pretrain:
     pairs: 20000             # S_pre, balanced satisfied / violated, training formulas only
     validation_fraction: 0.1

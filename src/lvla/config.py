@@ -249,6 +249,7 @@ class CurateParams(ParamsSection):
     max_start_distance: float = Field(gt=0)  # G: m between the initial states of a pair
     max_pairs_per_positive: int = Field(ge=1)  # G
     window_stride: int = Field(ge=1)  # action-window starts W_i every this many steps
+    window_horizon: int | None = Field(ge=0)  # ours: W_i only at steps <= this (None: the whole flight)
     pretrain: CuratePretrainParams
     entries: CurateEntriesParams
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from lvla.curate.datasets import balanced_sample, pretrain_pairs
+from lvla.curate.datasets import balanced_sample, demos, pretrain_pairs
 from lvla.curate.entries import round_robin
 
 
@@ -57,3 +57,17 @@ def test_round_robin_keeps_other_keys_picks_when_a_candidate_leaves():
     after = round_robin(rest, "formula_id", 10, seed=4, stage="e")
     others = before[before.formula_id != gone.formula_id]
     assert len(after) == 10 and len(others.merge(after)) == len(others)
+
+
+def test_demos_window_starts_by_hand():
+    labelled = pd.DataFrame(
+        {"group_id": [0, 0, 1], "formula_id": [5, 5, 5], "traj_id": [1, 2, 3], "satisfied": [True, False, True]}
+    )
+    combos = pd.DataFrame({"group_id": [0, 1], "formula_id": [5, 5]})
+    lengths = pd.Series({1: 25, 2: 30, 3: 9})
+    full = demos(labelled, combos, lengths, window_stride=10)
+    assert full["traj_id"].tolist() == [1, 3]  # only satisfying rollouts are labels
+    assert [w.tolist() for w in full["window_starts"]] == [[0, 10, 20], [0]]
+    early = demos(labelled, combos, lengths, window_stride=10, window_horizon=10)
+    assert [w.tolist() for w in early["window_starts"]] == [[0, 10], [0]]
+    assert [w.tolist() for w in demos(labelled, combos, lengths, 10, window_horizon=0)["window_starts"]] == [[0], [0]]

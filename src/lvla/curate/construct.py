@@ -38,6 +38,7 @@ class CurateConfig:
     selection: SelectionRule  # F
     pairs: PairRule  # G
     window_stride: int  # action-window starts W_i
+    window_horizon: int | None  # W_i only up to this step (None: the whole flight)
     pretrain_pairs: int  # |S_pre|
     validation_fraction: float
     unseen_parameter_pairs: int
@@ -53,6 +54,7 @@ class CurateConfig:
             SelectionRule.from_params(curate),
             PairRule.from_params(curate),
             curate.window_stride,
+            curate.window_horizon,
             p.pairs,
             p.validation_fraction,
             p.unseen_parameter_pairs,
@@ -104,7 +106,7 @@ def curate(
     combos = cap_per_group(paired, spec.selection.max_formulas_per_group, seed)
     pairs = pairs.merge(combos[["group_id", "formula_id"]])
     lengths = rollouts.set_index("traj_id")["n_samples"]
-    d_plus = demos(labelled, combos, lengths, spec.window_stride)
+    d_plus = demos(labelled, combos, lengths, spec.window_stride, spec.window_horizon)
     groups = _formula_groups(combos, grouped, pairs)
     pairs = _with_ids(pairs.merge(groups[["group_id", "env_id", "task_id"]].drop_duplicates(), on="group_id"))
     unseen_ids = bank.loc[bank["split"] == "unseen_parameter", "formula_id"].to_numpy()

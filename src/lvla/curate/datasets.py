@@ -3,7 +3,9 @@
 * D⁺: every clearly satisfying rollout of a retained (C, φ), with the action-window starts W_i =
   {0, w, 2w, ...} below its length (w = ``window_stride``, a multiple of the render stride so every
   window start has rendered observations). A chunk reaching past the end is completed by holding
-  the final rest state, as the monitor's episodes are.
+  the final rest state, as the monitor's episodes are. Ours: ``window_horizon`` keeps only the starts
+  at steps <= it, where a group's rollouts still start alike and φ, not the flight so far, says which
+  of them to follow (issue 32: mid-flight, the context already decides the chunk).
 * P: the pairs admitted by G, with the shared task and environment.
 * S_pre ⊆ D × Φ: (trajectory, formula) pairs drawn uniformly from the training split, half with
   ρ >= 0 and half with ρ < 0 (balanced, so sign accuracy is not won by predicting the majority),
@@ -19,12 +21,22 @@ import pandas as pd
 from lvla.seeds import row_keys, row_uniforms
 
 
-def demos(labelled: pd.DataFrame, combos: pd.DataFrame, lengths: pd.Series, window_stride: int) -> pd.DataFrame:
-    """D⁺ rows (traj_id, formula_id, group_id, window_starts); ``lengths``: samples per traj_id."""
+def demos(
+    labelled: pd.DataFrame,
+    combos: pd.DataFrame,
+    lengths: pd.Series,
+    window_stride: int,
+    window_horizon: int | None = None,
+) -> pd.DataFrame:
+    """D⁺ rows (traj_id, formula_id, group_id, window_starts); ``lengths``: samples per traj_id; window
+    starts at steps <= ``window_horizon`` only, when it is given."""
     keys = ["group_id", "formula_id"]
     rows = labelled[labelled["satisfied"]].merge(combos[keys], on=keys)
     rows = rows.sort_values(["group_id", "formula_id", "traj_id"]).reset_index(drop=True)
-    starts = [np.arange(0, int(lengths[t]), window_stride, dtype=np.int32) for t in rows["traj_id"]]
+    ends = [
+        int(lengths[t]) if window_horizon is None else min(int(lengths[t]), window_horizon + 1) for t in rows["traj_id"]
+    ]
+    starts = [np.arange(0, end, window_stride, dtype=np.int32) for end in ends]
     return rows[["traj_id", "formula_id", "group_id"]].assign(window_starts=starts)
 
 
