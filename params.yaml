@@ -189,6 +189,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       anchor_weight: 1.0     # λ
       windows: 4             # |W_i| windows per pair
       window_gap: null       # m: W_i only at steps where ||p- - p+|| <= this (null: any flight step)
+      window_horizon: null   # ours: W_i only at steps <= this, where φ decides (null: any flight step, the paper)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from and trains on, its DVC deps (checked against

@@ -20,6 +20,12 @@ def test_comparable_steps_keep_the_steps_where_the_violating_rollout_is_near(max
     assert demonstrations().comparable_steps(1, 0, max_gap) == steps
 
 
+@pytest.mark.parametrize(("max_gap", "horizon", "steps"), [(None, 10, [0, 10]), (None, 9, [0]), (0.5, 20, [0])])
+def test_comparable_steps_stop_at_the_window_horizon(max_gap, horizon, steps):
+    # flight steps 0, 10, 20 as above; the horizon keeps those <= it before the gap rule applies
+    assert demonstrations().comparable_steps(1, 0, max_gap, horizon) == steps
+
+
 def test_comparable_steps_fall_back_to_the_closest_step():
     demos = demonstrations()
     demos.positions[0] = demos.positions[1] + np.array([0.0, 0.0, 3.0])  # 3 m above rollout 1 ...

@@ -62,11 +62,14 @@ class Demonstrations:
         """Rendered decision steps of a trajectory's flight (before it rests at its last sample)."""
         return [s for s in self._steps[traj_id] if s < len(self.positions[traj_id])]
 
-    def comparable_steps(self, pos: int, neg: int, max_gap: float | None) -> list[int]:
+    def comparable_steps(self, pos: int, neg: int, max_gap: float | None, horizon: int | None = None) -> list[int]:
         """Candidates for W_i: the satisfying rollout's flight steps where the violating one is within ``max_gap``
         metres (None: every flight step), or the closest step if none is. a⁻ is scored in the context o⁺, as an
-        offset from p⁺_τ, so far from p⁺_τ it lies outside anything the policy was trained on."""
+        offset from p⁺_τ, so far from p⁺_τ it lies outside anything the policy was trained on. ``horizon`` (ours)
+        keeps only the steps up to it, where the two rollouts start alike and φ, not o⁺, decides the chunk."""
         steps = self.flight_steps_of(pos)
+        if horizon is not None:
+            steps = [s for s in steps if s <= horizon] or steps[:1]
         if max_gap is None:
             return steps
         gaps = [float(np.linalg.norm(self.position_at(neg, s) - self.position_at(pos, s))) for s in steps]

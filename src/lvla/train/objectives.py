@@ -39,6 +39,7 @@ class ObjectiveConfig:
     pairs_per_step: int | None
     window_gap: float | None  # m: W_i only where ‖p⁻_τ − p⁺_τ‖ ≤ this (None: any flight step)
     noise_draws: int = 1  # flow draws (ε, t) per context in flow matching, on one prefix encoding
+    window_horizon: int | None = None  # ours: W_i only at steps <= this (None: any flight step)
 
     @classmethod
     def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
@@ -56,7 +57,16 @@ class ObjectiveConfig:
         )
         fm = objective_settings(train.objectives.flow_matching, method) if method.objective == "flow_matching" else None
         draws = fm.noise_draws if fm else 1
-        return cls(common.batch_size, common.state_noise, method.smooth_weight, beta, *fields, noise_draws=draws)
+        horizon = ipo.window_horizon if ipo else None
+        return cls(
+            common.batch_size,
+            common.state_noise,
+            method.smooth_weight,
+            beta,
+            *fields,
+            noise_draws=draws,
+            window_horizon=horizon,
+        )
 
 
 def _batch(
@@ -172,7 +182,8 @@ def pair_batch(
     pos_traj, steps, formulas, neg_traj = [], [], [], []
     for pos, neg, formula in pairs:
         # W_i: steps of the satisfying rollout's flight, where the two rollouts of a pair can still differ.
-        for step in pair_windows(demos.comparable_steps(int(pos), int(neg), s.window_gap), s.windows, generator):
+        near = demos.comparable_steps(int(pos), int(neg), s.window_gap, s.window_horizon)
+        for step in pair_windows(near, s.windows, generator):
             pos_traj.append(int(pos)), steps.append(step), neg_traj.append(int(neg))
             formulas.append(demos.formulas[int(formula)])
     batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)
