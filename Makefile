@@ -39,7 +39,7 @@ $(STAMP): requirements.txt constraints.txt pyproject.toml
 	$(BIN)/pip install --quiet -r requirements.txt -c constraints.txt
 	$(BIN)/pip install --quiet --no-deps rtamt==0.4.10
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
-	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, _ruamel_yaml, lvla; assert not torch.version.cuda"
+	$(BIN)/python -c "import torch, rtamt, mlflow, prefect, dvc, _ruamel_yaml, xdist, lvla; assert not torch.version.cuda"
 	touch $@
 
 # DVC keeps every cache inside the project and sends no analytics. The site cache is also set as an
@@ -58,8 +58,11 @@ repro: setup
 	$(BIN)/dvc repro
 	$(BIN)/lvla timings
 
+# Two pytest workers: every test process runs one torch thread (tests/conftest.py), so one worker leaves the second
+# core idle. The tests that share the tiny chain's one run stay on one worker (tests/e2e/conftest.py).
+TEST_WORKERS ?= 2
 test: setup
-	$(BIN)/python -m pytest -q --durations=30
+	$(BIN)/python -m pytest -q --durations=30 -n $(TEST_WORKERS) --dist loadgroup
 
 lint: setup
 	$(BIN)/ruff check src pipeline tests

@@ -80,6 +80,14 @@ class Repo:
         path.write_text(yaml.safe_dump(data, sort_keys=False))
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under pytest-xdist (`make test`), every test that reads the tiny chain's one run goes to one worker: the
+    run is a session fixture, so a second worker would run the whole chain again."""
+    for item in items:
+        if "pipeline" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("tiny_run"))
+
+
 def ran(proc: subprocess.CompletedProcess) -> set[str]:
     """The stages a `dvc repro` ran."""
     return set(re.findall(r"Running stage '([^']+)'", proc.stdout))
