@@ -385,6 +385,9 @@ class FlowMatchingParams(ParamsSection):
     # ours: flow draws (ε, t) per sampled context, the prefix encoded once for all of them (openpi draws one);
     # the expert is 15 % of a step, so more draws per context buy a lower-variance gradient cheaply
     noise_draws: int = Field(ge=1)
+    # ours, off at 0: at τ = 0 each D⁺ chunk also labels this many nearest other starts of its comparable group, so
+    # one observation carries different chunks under different φ (issue 32); D⁺ methods only (not the base's D)
+    shared_starts: int = Field(ge=0)
 
 
 class SmoothParams(ParamsSection):

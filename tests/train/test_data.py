@@ -41,3 +41,29 @@ def test_pair_windows_lie_where_the_rollouts_are_comparable():
     # both windows are step 0 (the only step within 0.5 m), drawn with replacement: rollout 1's frame at 0 twice
     frame = demos.ego[demos.frame_index[(1, 0)]]
     np.testing.assert_array_equal(batch["ego"].numpy()[:, 0, 0], np.stack([frame, frame])[:, 0, 0])
+
+
+def test_shared_starts_give_each_chunk_the_nearest_other_starts_of_its_group():
+    from lvla.train.data import shared_start_samples
+
+    demos = demonstrations()
+    demos.positions[2] = demos.positions[2] + np.array([0.3, 0.0, 0.0])  # 0.3 m from the others' common start
+    rows = [(0, 0, 7), (1, 1, 7), (2, 0, 7), (3, 1, 8)]  # (traj, formula, group); rollout 3 is alone in group 8
+    # row 0: rollout 1 at 0 m beats 2 at 0.3 m; row 1: 0 beats 2; row 2: 0 and 1 both 0.3 m, the first kept
+    expected = [[1, 0, 0, 0], [0, 0, 1, 1], [0, 0, 0, 2]]
+    np.testing.assert_array_equal(shared_start_samples(rows, demos, 1), expected)
+    assert shared_start_samples(rows, demos, 2).tolist()[:2] == [[1, 0, 0, 0], [2, 0, 0, 0]]
+
+
+def test_a_shared_start_is_labelled_with_the_other_rollouts_chunk_from_its_own_start():
+    from lvla.train.objectives import _batch
+
+    demos, cfg = demonstrations(), config(scene_input="assets", spec_input="none")
+    demos.positions[1] = demos.positions[1] + np.array([0.2, -0.1, 0.0])  # rollout 1 starts elsewhere
+    processor = Processor(cfg, NORM)
+    shared = _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE, labels=np.array([0]))
+    own_0 = _batch(processor, demos, np.array([0]), np.array([0]), None, DEVICE)
+    own_1 = _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE)
+    torch.testing.assert_close(shared["actions"], own_0["actions"])  # rollout 0's offsets from its own start ...
+    assert torch.equal(shared["ego"], own_1["ego"]) and torch.equal(shared["state"], own_1["state"])  # ... seen from 1
+    assert not torch.equal(shared["actions"], own_1["actions"])

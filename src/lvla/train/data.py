@@ -7,7 +7,9 @@ state, as the monitor's episodes do. Observations exist at the rendered steps on
 
 Sample sets:
 * behaviour cloning on all demonstrations D (``base``): every (trajectory, rendered step);
-* D⁺ (STL-SFT and friends): every (trajectory, formula, τ ∈ W_i) row of the curate stage;
+* D⁺ (STL-SFT and friends): every (trajectory, formula, τ ∈ W_i) row of the curate stage; ours, off by default
+  (``shared_starts``): at τ = 0 each row's chunk also labels the starts of other rollouts of its comparable group,
+  so one observation carries different chunks under different φ and only φ says which (issue 32);
 * P (IPO): pairs, whose windows are drawn at training time from the satisfying rollout's steps.
 """
 
@@ -192,10 +194,35 @@ def read_demonstrations(
     )
 
 
-def read_d_plus(demos: Path, data: Demonstrations) -> np.ndarray:
-    """The D⁺ samples (traj_id, step, formula_id) of the curate stage's demos table."""
+def shared_start_samples(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> np.ndarray:
+    """(M, 4) int: (context traj, 0, formula_id, label traj) for each D⁺ row (traj, formula, group) and the ``n``
+    rollouts of its group (those in D⁺) whose starts lie nearest its own. The label is the row's chunk as an offset
+    from its own start, flown from the context's start: at τ = 0 the group's rollouts hover alike, so the chunk a
+    context should get is decided by φ alone, not by where the flight already is."""
+    members: dict[int, list[int]] = {}
+    for t, _, g in rows:
+        if (t, 0) in demos.frame_index and t not in members.setdefault(g, []):
+            members[g].append(t)
+    out = []
+    for t, f, g in rows:
+        others = [c for c in members.get(g, []) if c != t]
+        if (t, 0) not in demos.frame_index or not others:
+            continue
+        gaps = [float(np.linalg.norm(demos.position_at(c, 0) - demos.position_at(t, 0))) for c in others]
+        out += [(others[i], 0, f, t) for i in np.argsort(gaps, kind="stable")[:n]]
+    return np.array(out, dtype=np.int64).reshape(-1, 4)
+
+
+def read_d_plus(demos: Path, data: Demonstrations, shared_starts: int = 0) -> np.ndarray:
+    """The D⁺ samples (traj_id, step, formula_id) of the curate stage's demos table; with ``shared_starts`` (ours)
+    also the shared-start samples, every row then (context traj, step, formula_id, label traj)."""
     rows = read_table(demos, DEMOS_SCHEMA, "curate").to_pylist()
-    return sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], data)
+    samples = sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], data)
+    if not shared_starts:
+        return samples
+    own = np.concatenate([samples, samples[:, :1]], axis=1)  # the label is the context's own chunk
+    shared = shared_start_samples([(r["traj_id"], r["formula_id"], r["group_id"]) for r in rows], data, shared_starts)
+    return np.concatenate([own, shared])
 
 
 def split_pairs(pairs: Path, seed: int, held_out: float) -> tuple[np.ndarray, np.ndarray]:

@@ -77,12 +77,15 @@ def _batch(
     formulas: list[str] | None,
     device: torch.device,
     shift: np.ndarray | None = None,
+    labels: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
-    demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn)."""
+    demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn). ``labels`` (B,): the
+    trajectories whose chunks, as offsets from their own p_τ, label the observations of ``traj`` (default: theirs)."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
-    chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(traj, steps, strict=True)])
-    origin = origins(demos, traj, steps) + (0.0 if shift is None else shift)
+    label = traj if labels is None else labels
+    chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(label, steps, strict=True)])
+    origin = origins(demos, label, steps) + (0.0 if shift is None else shift)
     batch["actions"] = processor.normalizer.actions(chunks, origin)
     return {k: v.to(device) for k, v in batch.items()}
 
@@ -112,10 +115,12 @@ def flow_matching_step(
     generator: torch.Generator,
     device: torch.device,
 ):
-    """Conditional flow matching on sampled (traj, step[, formula]) rows."""
+    """Conditional flow matching on sampled (traj, step[, formula[, label traj]]) rows."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
-    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, _shift(s, len(rows), generator))
+    labels = rows[:, 3] if rows.shape[1] > 3 else None
+    shift = _shift(s, len(rows), generator)
+    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, shift, labels)
     if s.noise_draws == 1:
         noise = _noise(tuple(batch["actions"].shape), generator).to(device)
         loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
