@@ -1,0 +1,2 @@
+curate:
+  max_formulas_per_group: 48

@@ -1,0 +1,2 @@
+curate:
+  window_horizon: 0

@@ -1,0 +1,4 @@
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 4
