@@ -1,0 +1,3 @@
+train:
+  methods:
+    stl_sft: {optim: {spec_lr_scale: 10}}
