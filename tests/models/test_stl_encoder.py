@@ -39,6 +39,14 @@ def test_a_gcn_layer_by_hand():
     torch.testing.assert_close(out, torch.tensor([[root], [2 * 2 + 0.5], [2 * 4 + 0.5]]))
 
 
+def test_a_gcn_layer_runs_under_bf16_autocast_near_its_fp32_values():
+    # the policy's bf16 training (train.common.precision) feeds the layer bf16 activations
+    layer, h, edges = GCNLayer(4), torch.randn(3, 4), torch.tensor([[1, 2], [0, 0]])
+    with torch.autocast("cpu", dtype=torch.bfloat16):
+        low = layer(h.bfloat16(), edges)
+    torch.testing.assert_close(low.float(), layer(h, edges), atol=0.05, rtol=0.05)
+
+
 def test_the_mean_pool_of_each_graph_by_hand():
     h = torch.tensor([[1.0, 0.0], [2.0, 2.0], [4.0, 1.0], [8.0, 3.0]])
     pooled = mean_pool(h, torch.tensor([0, 0, 1, 1]), num_graphs=3)  # graph 2 has no node: zeros

@@ -78,7 +78,9 @@ class GCNLayer(nn.Module):
         loops = torch.arange(h.shape[0], device=h.device)
         source = torch.cat([edge_index[0], loops])
         target = torch.cat([edge_index[1], loops])
-        degree = torch.zeros(h.shape[0], device=h.device).index_add_(0, target, torch.ones_like(target, dtype=h.dtype))
+        # degrees in fp32 whatever h is: under bf16 autocast h arrives in bf16, and index_add_ wants one dtype
+        ones = torch.ones(target.shape[0], device=h.device)
+        degree = torch.zeros(h.shape[0], device=h.device).index_add_(0, target, ones)
         scale = degree.rsqrt()
         messages = self.lin(h)[source] * (scale[source] * scale[target])[:, None]
         return torch.zeros_like(messages[: h.shape[0]]).index_add_(0, target, messages) + self.bias
