@@ -59,14 +59,6 @@ def _method(params: config.Params, io: SimpleNamespace) -> config.MethodParams:
     return m
 
 
-def _shared(params: config.Params, m: config.MethodParams) -> int:
-    """Shared-start samples per D⁺ row: a flow-matching setting (the smooth objective splices the context's own
-    demonstration, so it keeps D⁺ as it is)."""
-    if m.objective != "flow_matching":
-        return 0
-    return objective_settings(params.train.objectives.flow_matching, m).shared_starts
-
-
 def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
     m = _method(params, io)
     method, signals = MethodConfig.from_params(io.key, m), params.stl.signals
@@ -103,7 +95,11 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
         before = preference_fractions(policy, reference, processor, demos, held, objective, check, device)
         metrics |= {f"held_out_{k}_before": v for k, v in before.items()}
     else:
-        data = bc_samples(demos) if method.data == "demonstrations" else read_d_plus(io.data, demos, _shared(params, m))
+        data = (
+            bc_samples(demos)
+            if method.data == "demonstrations"
+            else read_d_plus(io.data, demos, objective.shared_starts)
+        )
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
     resume = fingerprint(params.model_dump(mode="json"), init, loaded_sources(__file__))

@@ -54,3 +54,14 @@ def test_flow_draws_per_context_are_read_for_flow_matching_methods_only():
     train = config.validate(data).train
     draws = {name: ObjectiveConfig.from_params(train, name).noise_draws for name in ("base", "stl_sft", "smooth_1x")}
     assert draws == {"base": 2, "stl_sft": 3, "smooth_1x": 1}  # the smooth objective draws once, as before
+
+
+def test_shared_starts_are_read_for_flow_matching_methods_only():
+    data = copy.deepcopy(PARAMS.model_dump(mode="json"))
+    data["train"]["objectives"]["flow_matching"]["shared_starts"] = 2
+    data["train"]["methods"]["stl_sft"]["optim"] = {"shared_starts": 4}
+    train = config.validate(data).train
+    shared = {
+        n: ObjectiveConfig.from_params(train, n).shared_starts for n in ("stl_sft", "sft_random_encoder", "smooth_1x")
+    }
+    assert shared == {"stl_sft": 4, "sft_random_encoder": 2, "smooth_1x": 0}  # the smooth objective keeps D⁺ as it is

@@ -40,6 +40,7 @@ class ObjectiveConfig:
     window_gap: float | None  # m: W_i only where ‖p⁻_τ − p⁺_τ‖ ≤ this (None: any flight step)
     noise_draws: int = 1  # flow draws (ε, t) per context in flow matching, on one prefix encoding
     window_horizon: int | None = None  # ours: W_i only at steps <= this (None: any flight step)
+    shared_starts: int = 0  # ours: shared-start samples per D⁺ row in flow matching (the smooth objective: none)
 
     @classmethod
     def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
@@ -66,6 +67,7 @@ class ObjectiveConfig:
             *fields,
             noise_draws=draws,
             window_horizon=horizon,
+            shared_starts=fm.shared_starts if fm else 0,
         )
 
 
