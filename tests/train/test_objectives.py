@@ -175,3 +175,41 @@ def test_a_displaced_observation_is_taught_the_way_back_to_the_demonstration():
     assert not torch.equal(moved["state"][0], plain["state"][0]) and torch.equal(moved["state"][1], plain["state"][1])
     assert not torch.equal(moved["scene_boxes"][0], plain["scene_boxes"][0])  # the assets seen from there
     assert torch.equal(moved["ego"], plain["ego"])  # the frames stay as rendered
+
+
+def _window_steps(processor, demos, chunk, label, context):
+    """The flight steps of ``context`` at which ``chunk`` is ``label``'s positions as offsets from p_τ(context)."""
+    out = set()
+    for step in demos.flight_steps_of(context):
+        target = processor.normalizer.actions(demos.chunk_at(label, step)[None], demos.position_at(context, step)[None])
+        if torch.allclose(chunk[None], target):
+            out.add(step)
+    return out
+
+
+def test_reversed_windows_judge_both_chunks_in_the_violating_rollouts_context():
+    demos, cfg = demonstrations(), config()
+    processor = Processor(cfg, NORM)
+    s = objective_config(windows=2, reversed_windows=1, pairs_per_step=3, window_gap=None)
+    assert s.windows_per_pair == 3
+    batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, PAIRS, s, torch.Generator().manual_seed(0), DEVICE)
+    assert a_pos.shape[0] == a_neg.shape[0] == eps.shape[0] == gamma.shape[0] == 9
+    assert (eps[:3] == eps[0]).all() and (gamma[:3] == gamma[0]).all()  # one (γ, ε) per pair, reversed window too
+    # pair (1 ≻ 0): windows 0 and 1 in o⁺ (rollout 1's own chunk), window 2 in o⁻ (rollout 0's own chunk)
+    for w in (0, 1):
+        assert _window_steps(processor, demos, a_pos[w], 1, 1) & _window_steps(processor, demos, a_neg[w], 0, 1)
+    steps = _window_steps(processor, demos, a_neg[2], 0, 0) & _window_steps(processor, demos, a_pos[2], 1, 0)
+    assert steps
+    frames = demos.ego[[demos.frame_index[(0, st)] for st in steps]]
+    assert any(np.array_equal(batch["ego"][2].numpy(), f) for f in frames)  # o⁻'s own frame
+
+
+def test_without_reversed_windows_every_window_is_judged_in_the_satisfying_context():
+    demos, cfg = demonstrations(), config()
+    processor = Processor(cfg, NORM)
+    s = objective_config(windows=2, pairs_per_step=3, window_gap=None)
+    assert s.reversed_windows == 0 and s.windows_per_pair == 2
+    _, a_pos, a_neg, _, _ = pair_batch(processor, demos, PAIRS, s, torch.Generator().manual_seed(0), DEVICE)
+    for w, (pos, neg, _) in enumerate(np.repeat(PAIRS, 2, axis=0)):
+        own = _window_steps(processor, demos, a_pos[w], pos, pos)
+        assert own & _window_steps(processor, demos, a_neg[w], neg, pos)

@@ -41,6 +41,12 @@ class ObjectiveConfig:
     noise_draws: int = 1  # flow draws (ε, t) per context in flow matching, on one prefix encoding
     window_horizon: int | None = None  # ours: W_i only at steps <= this (None: any flight step)
     shared_starts: int = 0  # ours: shared-start samples per D⁺ row in flow matching (the smooth objective: none)
+    reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
+
+    @property
+    def windows_per_pair(self) -> int:
+        """|W_i| in o⁺ plus the reversed windows in o⁻ (IPO)."""
+        return (self.windows or 0) + self.reversed_windows
 
     @classmethod
     def from_params(cls, train: Any, name: str) -> ObjectiveConfig:
@@ -59,6 +65,7 @@ class ObjectiveConfig:
         fm = objective_settings(train.objectives.flow_matching, method) if method.objective == "flow_matching" else None
         draws = fm.noise_draws if fm else 1
         horizon = ipo.window_horizon if ipo else None
+        reversed_windows = ipo.reversed_windows if ipo else 0
         return cls(
             common.batch_size,
             common.state_noise,
@@ -68,6 +75,7 @@ class ObjectiveConfig:
             noise_draws=draws,
             window_horizon=horizon,
             shared_starts=fm.shared_starts if fm else 0,
+            reversed_windows=reversed_windows,
         )
 
 
@@ -172,7 +180,7 @@ def trajectory_losses(
     windows: int,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """(ℓ̄⁺, ℓ̄⁻) per pair (P,): the flow-matching losses of a⁺ and a⁻ averaged over each pair's windows, both in the
-    contexts of ``batch`` (o⁺), whose prefix is encoded once."""
+    contexts of ``batch`` (o⁺, or o⁻ in reversed windows), whose prefix is encoded once."""
     pos, neg = policy.flow_losses(batch, (a_pos, a_neg), noise, time)
     return pos.view(pairs, windows).mean(dim=1), neg.view(pairs, windows).mean(dim=1)
 
@@ -185,20 +193,34 @@ def pair_batch(
     generator: torch.Generator,
     device: torch.device,
 ):
-    """Contexts ξ_{i,τ} = (o⁺_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated."""
-    pos_traj, steps, formulas, neg_traj = [], [], [], []
+    """Contexts ξ_{i,τ} = (o_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated.
+
+    o is o⁺ in the pair's |W_i| windows and o⁻ in its ``reversed_windows`` (ours). Both chunks are offsets from the
+    context's own p_τ, so each is "fly to where that rollout flew". In o⁺ the context already favours a⁺ (it is
+    that rollout's own chunk), so Stage 2 can widen the margin without reading φ; in o⁻ the context favours a⁻,
+    and a pair (p⁻ ≻ p⁺ | ψ) of the same group asks the opposite there: only φ tells the two apart."""
+    contexts, steps, formulas, pos_traj, neg_traj = [], [], [], [], []
     for pos, neg, formula in pairs:
+        pos, neg = int(pos), int(neg)
         # W_i: steps of the satisfying rollout's flight, where the two rollouts of a pair can still differ.
-        near = demos.comparable_steps(int(pos), int(neg), s.window_gap, s.window_horizon)
-        for step in pair_windows(near, s.windows, generator):
-            pos_traj.append(int(pos)), steps.append(step), neg_traj.append(int(neg))
+        near = demos.comparable_steps(pos, neg, s.window_gap, s.window_horizon)
+        drawn = [(pos, step) for step in pair_windows(near, s.windows, generator)]
+        if s.reversed_windows:
+            back = demos.comparable_steps(neg, pos, s.window_gap, s.window_horizon)
+            drawn += [(neg, step) for step in pair_windows(back, s.reversed_windows, generator)]
+        for context, step in drawn:
+            contexts.append(context), steps.append(step), pos_traj.append(pos), neg_traj.append(neg)
             formulas.append(demos.formulas[int(formula)])
-    batch = _batch(processor, demos, np.array(pos_traj), np.array(steps), formulas, device)
-    negative = np.stack([demos.chunk_at(t, st) for t, st in zip(neg_traj, steps, strict=True)])
-    # a⁻ is judged in the context o⁺, so it is an offset from the satisfying rollout's p_τ like a⁺.
-    a_neg = processor.normalizer.actions(negative, origins(demos, np.array(pos_traj), np.array(steps))).to(device)
-    eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(s.windows, dim=0).to(device)
-    gamma = sample_time(len(pairs), generator).repeat_interleave(s.windows).to(device)
+    contexts, steps = np.array(contexts), np.array(steps)
+    batch = demos.observed(processor, contexts, steps, formulas)
+    origin = origins(demos, contexts, steps)
+    chunks = lambda trajs: np.stack([demos.chunk_at(t, st) for t, st in zip(trajs, steps, strict=True)])  # noqa: E731
+    batch["actions"] = processor.normalizer.actions(chunks(pos_traj), origin)
+    batch = {k: v.to(device) for k, v in batch.items()}
+    a_neg = processor.normalizer.actions(chunks(neg_traj), origin).to(device)
+    w = s.windows_per_pair
+    eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(w, dim=0).to(device)
+    gamma = sample_time(len(pairs), generator).repeat_interleave(w).to(device)
     return batch, batch["actions"], a_neg, eps, gamma
 
 
@@ -215,7 +237,7 @@ def ipo_step(
     """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs."""
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
     batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
-    p, w = len(picked), s.windows
+    p, w = len(picked), s.windows_per_pair
     cur_pos, cur_neg = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, p, w)
     with torch.no_grad():
         ref_pos, ref_neg = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, p, w)
@@ -251,8 +273,8 @@ def preference_fractions(
     for start in range(0, len(pairs), s.pairs_per_step):
         chunk = pairs[start : start + s.pairs_per_step]
         batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, chunk, s, generator, device)
-        cp, cn = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows)
-        rp, rn = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows)
+        cp, cn = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows_per_pair)
+        rp, rn = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, len(chunk), s.windows_per_pair)
         gaps.append(s.ipo_beta * ((rp - cp) - (rn - cn)) > 0)
         cur.append(cp < cn)
         ref.append(rp < rn)
