@@ -388,6 +388,9 @@ class FlowMatchingParams(ParamsSection):
     # ours, off at 0: at τ = 0 each D⁺ chunk also labels this many nearest other starts of its comparable group, so
     # one observation carries different chunks under different φ (issue 32); D⁺ methods only (not the base's D)
     shared_starts: int = Field(ge=0)
+    # ours: each shared-start sample enters the draw this many times (1: as often as a D⁺ sample); on its own, at
+    # 400 steps, a shared start is drawn about once per (group, φ), too rarely to learn what φ decides there
+    shared_weight: int = Field(ge=1)
 
 
 class SmoothParams(ParamsSection):

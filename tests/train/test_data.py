@@ -67,3 +67,20 @@ def test_a_shared_start_is_labelled_with_the_other_rollouts_chunk_from_its_own_s
     torch.testing.assert_close(shared["actions"], own_0["actions"])  # rollout 0's offsets from its own start ...
     assert torch.equal(shared["ego"], own_1["ego"]) and torch.equal(shared["state"], own_1["state"])  # ... seen from 1
     assert not torch.equal(shared["actions"], own_1["actions"])
+
+
+def test_a_shared_start_weight_repeats_only_the_shared_start_samples(tmp_path):
+    import pyarrow as pa
+
+    from lvla.artifacts import write_parquet
+    from lvla.curate.tables import DEMOS_SCHEMA
+    from lvla.train.data import read_d_plus
+
+    demos = demonstrations()
+    rows = {"traj_id": [0, 1], "formula_id": [0, 1], "group_id": [7, 7], "window_starts": [[0, 10], [0]]}
+    path = write_parquet(pa.table(rows), tmp_path / "demos.parquet", DEMOS_SCHEMA)
+    own = [[0, 0, 0, 0], [0, 10, 0, 0], [1, 0, 1, 1]]  # (context, step, φ, label): the label is the context's own
+    shared = [[1, 0, 0, 0], [0, 0, 1, 1]]  # each row's chunk at the other's start
+    assert read_d_plus(path, demos, shared_starts=1).tolist() == own + shared
+    assert read_d_plus(path, demos, shared_starts=1, shared_weight=3).tolist() == own + shared * 3
+    assert read_d_plus(path, demos).tolist() == [r[:3] for r in own]  # off: the paper's D⁺

@@ -65,3 +65,7 @@ def test_shared_starts_are_read_for_flow_matching_methods_only():
         n: ObjectiveConfig.from_params(train, n).shared_starts for n in ("stl_sft", "sft_random_encoder", "smooth_1x")
     }
     assert shared == {"stl_sft": 4, "sft_random_encoder": 2, "smooth_1x": 0}  # the smooth objective keeps D⁺ as it is
+    data["train"]["methods"]["stl_sft"]["optim"] = {"shared_weight": 5}
+    train = config.validate(data).train
+    weights = {n: ObjectiveConfig.from_params(train, n).shared_weight for n in ("stl_sft", "sft_random_encoder")}
+    assert weights == {"stl_sft": 5, "sft_random_encoder": 1}

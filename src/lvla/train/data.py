@@ -213,16 +213,17 @@ def shared_start_samples(rows: Sequence[tuple[int, int, int]], demos: Demonstrat
     return np.array(out, dtype=np.int64).reshape(-1, 4)
 
 
-def read_d_plus(demos: Path, data: Demonstrations, shared_starts: int = 0) -> np.ndarray:
+def read_d_plus(demos: Path, data: Demonstrations, shared_starts: int = 0, shared_weight: int = 1) -> np.ndarray:
     """The D⁺ samples (traj_id, step, formula_id) of the curate stage's demos table; with ``shared_starts`` (ours)
-    also the shared-start samples, every row then (context traj, step, formula_id, label traj)."""
+    also the shared-start samples, each ``shared_weight`` times (so a batch draws them that much more often), every
+    row then (context traj, step, formula_id, label traj)."""
     rows = read_table(demos, DEMOS_SCHEMA, "curate").to_pylist()
     samples = sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], data)
     if not shared_starts:
         return samples
     own = np.concatenate([samples, samples[:, :1]], axis=1)  # the label is the context's own chunk
     shared = shared_start_samples([(r["traj_id"], r["formula_id"], r["group_id"]) for r in rows], data, shared_starts)
-    return np.concatenate([own, shared])
+    return np.concatenate([own, np.tile(shared, (shared_weight, 1))])
 
 
 def split_pairs(pairs: Path, seed: int, held_out: float) -> tuple[np.ndarray, np.ndarray]:

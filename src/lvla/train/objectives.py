@@ -41,6 +41,7 @@ class ObjectiveConfig:
     noise_draws: int = 1  # flow draws (ε, t) per context in flow matching, on one prefix encoding
     window_horizon: int | None = None  # ours: W_i only at steps <= this (None: any flight step)
     shared_starts: int = 0  # ours: shared-start samples per D⁺ row in flow matching (the smooth objective: none)
+    shared_weight: int = 1  # ours: how many times each shared-start sample enters the draw
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
 
     @property
@@ -75,6 +76,7 @@ class ObjectiveConfig:
             noise_draws=draws,
             window_horizon=horizon,
             shared_starts=fm.shared_starts if fm else 0,
+            shared_weight=fm.shared_weight if fm else 1,
             reversed_windows=reversed_windows,
         )
 
