@@ -98,7 +98,7 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
         data = (
             bc_samples(demos)
             if method.data == "demonstrations"
-            else read_d_plus(io.data, demos, objective.shared_starts, objective.shared_weight)
+            else read_d_plus(io.data, demos, objective.shared_starts, objective.shared_weight, objective.shared_gap)
         )
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)

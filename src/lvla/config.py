@@ -391,6 +391,9 @@ class FlowMatchingParams(ParamsSection):
     # ours: each shared-start sample enters the draw this many times (1: as often as a D⁺ sample); on its own, at
     # 400 steps, a shared start is drawn about once per (group, φ), too rarely to learn what φ decides there
     shared_weight: int = Field(ge=1)
+    # ours: with shared_starts, also label the later window starts where the two rollouts are within this many
+    # metres (None: the start only); routes part after the first chunk, so the choice is made there too
+    shared_gap: float | None = Field(gt=0)
 
 
 class SmoothParams(ParamsSection):

@@ -84,3 +84,17 @@ def test_a_shared_start_weight_repeats_only_the_shared_start_samples(tmp_path):
     assert read_d_plus(path, demos, shared_starts=1).tolist() == own + shared
     assert read_d_plus(path, demos, shared_starts=1, shared_weight=3).tolist() == own + shared * 3
     assert read_d_plus(path, demos).tolist() == [r[:3] for r in own]  # off: the paper's D⁺
+
+
+def test_shared_windows_label_later_steps_only_where_the_two_rollouts_still_fly_together():
+    from lvla.train.data import shared_window_samples
+
+    demos = demonstrations()
+    steps = [s for s in demos.flight_steps_of(0) if s > 0 and (1, s) in demos.frame_index]
+    apart = {s: float(np.linalg.norm(demos.position_at(0, s) - demos.position_at(1, s))) for s in steps}
+    gap = 1.0  # rollouts 0 and 1 part: 0.69 m apart at τ = 10, 1.39 m at τ = 20
+    rows = [(0, 0, 7, [0, *steps]), (1, 1, 7, [0, *steps])]
+    out = shared_window_samples(rows, demos, 1, gap)
+    expected = [[1, s, 0, 0] for s in steps if apart[s] <= gap] + [[0, s, 1, 1] for s in steps if apart[s] <= gap]
+    assert expected == [[1, 10, 0, 0], [0, 10, 1, 1]]  # never τ = 0: that is the shared starts' own
+    assert out.tolist() == expected

@@ -9,7 +9,8 @@ Sample sets:
 * behaviour cloning on all demonstrations D (``base``): every (trajectory, rendered step);
 * D⁺ (STL-SFT and friends): every (trajectory, formula, τ ∈ W_i) row of the curate stage; ours, off by default
   (``shared_starts``): at τ = 0 each row's chunk also labels the starts of other rollouts of its comparable group,
-  so one observation carries different chunks under different φ and only φ says which (issue 32);
+  so one observation carries different chunks under different φ and only φ says which (issue 32); with
+  ``shared_gap`` also at the later window starts where the two rollouts still fly within that gap;
 * P (IPO): pairs, whose windows are drawn at training time from the satisfying rollout's steps.
 """
 
@@ -213,16 +214,53 @@ def shared_start_samples(rows: Sequence[tuple[int, int, int]], demos: Demonstrat
     return np.array(out, dtype=np.int64).reshape(-1, 4)
 
 
-def read_d_plus(demos: Path, data: Demonstrations, shared_starts: int = 0, shared_weight: int = 1) -> np.ndarray:
+def shared_window_samples(
+    rows: Sequence[tuple[int, int, int, Sequence[int]]], demos: Demonstrations, n: int, gap: float
+) -> np.ndarray:
+    """(M, 4) int: (context traj, τ, formula_id, label traj) past the start: for each D⁺ row (traj, formula, group,
+    window starts) and each of the ``n`` rollouts of its group whose starts lie nearest its own, every window start
+    τ > 0 where that rollout is within ``gap`` metres of the row's (ours). Where two rollouts of a group still fly
+    together the context cannot tell their futures apart, so as at the start only φ can; the label is the row's
+    chunk as an offset from its own p_τ, flown from the context's."""
+    members: dict[int, list[int]] = {}
+    for t, _, g, _ in rows:
+        if (t, 0) in demos.frame_index and t not in members.setdefault(g, []):
+            members[g].append(t)
+    out = []
+    for t, f, g, starts in rows:
+        others = [c for c in members.get(g, []) if c != t]
+        if (t, 0) not in demos.frame_index or not others:
+            continue
+        gaps = [float(np.linalg.norm(demos.position_at(c, 0) - demos.position_at(t, 0))) for c in others]
+        for i in np.argsort(gaps, kind="stable")[:n]:
+            c = others[i]
+            near = [
+                int(s)
+                for s in starts
+                if s > 0
+                and (c, int(s)) in demos.frame_index
+                and np.linalg.norm(demos.position_at(c, s) - demos.position_at(t, s)) <= gap
+            ]
+            out += [(c, s, f, t) for s in near]
+    return np.array(out, dtype=np.int64).reshape(-1, 4)
+
+
+def read_d_plus(
+    demos: Path, data: Demonstrations, shared_starts: int = 0, shared_weight: int = 1, shared_gap: float | None = None
+) -> np.ndarray:
     """The D⁺ samples (traj_id, step, formula_id) of the curate stage's demos table; with ``shared_starts`` (ours)
-    also the shared-start samples, each ``shared_weight`` times (so a batch draws them that much more often), every
-    row then (context traj, step, formula_id, label traj)."""
+    also the shared-start samples (and, with ``shared_gap``, the shared windows past the start), each
+    ``shared_weight`` times (so a batch draws them that much more often), every row then (context traj, step,
+    formula_id, label traj)."""
     rows = read_table(demos, DEMOS_SCHEMA, "curate").to_pylist()
     samples = sft_samples([(r["traj_id"], r["formula_id"], r["window_starts"]) for r in rows], data)
     if not shared_starts:
         return samples
     own = np.concatenate([samples, samples[:, :1]], axis=1)  # the label is the context's own chunk
     shared = shared_start_samples([(r["traj_id"], r["formula_id"], r["group_id"]) for r in rows], data, shared_starts)
+    if shared_gap is not None:
+        keyed = [(r["traj_id"], r["formula_id"], r["group_id"], r["window_starts"]) for r in rows]
+        shared = np.concatenate([shared, shared_window_samples(keyed, data, shared_starts, shared_gap)])
     return np.concatenate([own, np.tile(shared, (shared_weight, 1))])
 
 

@@ -42,6 +42,7 @@ class ObjectiveConfig:
     window_horizon: int | None = None  # ours: W_i only at steps <= this (None: any flight step)
     shared_starts: int = 0  # ours: shared-start samples per D⁺ row in flow matching (the smooth objective: none)
     shared_weight: int = 1  # ours: how many times each shared-start sample enters the draw
+    shared_gap: float | None = None  # ours: shared windows past the start where the rollouts are this close (m)
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
 
     @property
@@ -77,6 +78,7 @@ class ObjectiveConfig:
             window_horizon=horizon,
             shared_starts=fm.shared_starts if fm else 0,
             shared_weight=fm.shared_weight if fm else 1,
+            shared_gap=fm.shared_gap if fm else None,
             reversed_windows=reversed_windows,
         )
 
