@@ -193,3 +193,15 @@ def test_an_exponent_without_a_dot_is_a_number_as_dvc_reads_it(tmp_path):
     path = tmp_path / "p.yaml"
     path.write_text("a: 3e-05\nb: 1.5E+2\nc: -2e3\nd: 1e\ne: '3e-05'\nf: 10\n")
     assert config.read_yaml(path) == {"a": 3e-05, "b": 150.0, "c": -2000.0, "d": "1e", "e": "3e-05", "f": 10}
+
+
+def test_a_seed_replica_differs_from_its_method_in_its_key_and_init_only():
+    # the three-seed table compares replicas with the default's methods, so a replica must train exactly as they do
+    default = yaml.safe_load((ROOT / "params.yaml").read_text())["train"]["methods"]
+    replicas = yaml.safe_load((ROOT / "profiles" / "seeds.yaml").read_text())["train"]["methods"]
+    chain = {"init", "init_artifact"}  # a Logic-VLA replica starts from its own STL-SFT replica
+    for name, replica in replicas.items():
+        method = default[name.rsplit("_seed", 1)[0]]
+        assert {k: v for k, v in replica.items() if k not in chain} == {
+            k: v for k, v in method.items() if k not in chain
+        }, name

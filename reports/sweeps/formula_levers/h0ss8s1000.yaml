@@ -1,0 +1,8 @@
+curate:
+  window_horizon: 0
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 8
+  methods:
+    stl_sft: {steps: 1000}

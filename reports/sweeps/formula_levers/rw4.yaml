@@ -1,0 +1,4 @@
+train:
+  objectives:
+    ipo:
+      reversed_windows: 4

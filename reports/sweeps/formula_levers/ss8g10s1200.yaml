@@ -1,0 +1,7 @@
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 8
+      shared_gap: 1.0
+  methods:
+    stl_sft: {steps: 1200}

@@ -1,0 +1,6 @@
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 8
+  methods:
+    stl_sft: {steps: 1200}

@@ -1,0 +1,9 @@
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 8
+      shared_weight: 3
+    ipo:
+      reversed_windows: 4
+  methods:
+    stl_sft: {steps: 2000}
