@@ -195,22 +195,28 @@ def read_demonstrations(
     )
 
 
-def shared_start_samples(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> np.ndarray:
-    """(M, 4) int: (context traj, 0, formula_id, label traj) for each D⁺ row (traj, formula, group) and the ``n``
-    rollouts of its group (those in D⁺) whose starts lie nearest its own. The label is the row's chunk as an offset
-    from its own start, flown from the context's start: at τ = 0 the group's rollouts hover alike, so the chunk a
-    context should get is decided by φ alone, not by where the flight already is."""
+def _nearest_in_group(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> list[list[int]]:
+    """For each row (traj, formula, group): the ``n`` other rollouts of its group (those in D⁺ with a start frame)
+    whose starts lie nearest its own, ties in first-seen order; none where the row's own start is not rendered."""
     members: dict[int, list[int]] = {}
     for t, _, g in rows:
         if (t, 0) in demos.frame_index and t not in members.setdefault(g, []):
             members[g].append(t)
     out = []
-    for t, f, g in rows:
-        others = [c for c in members.get(g, []) if c != t]
-        if (t, 0) not in demos.frame_index or not others:
-            continue
+    for t, _, g in rows:
+        others = [c for c in members.get(g, []) if c != t] if (t, 0) in demos.frame_index else []
         gaps = [float(np.linalg.norm(demos.position_at(c, 0) - demos.position_at(t, 0))) for c in others]
-        out += [(others[i], 0, f, t) for i in np.argsort(gaps, kind="stable")[:n]]
+        out.append([others[i] for i in np.argsort(gaps, kind="stable")[:n]])
+    return out
+
+
+def shared_start_samples(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> np.ndarray:
+    """(M, 4) int: (context traj, 0, formula_id, label traj) for each D⁺ row (traj, formula, group) and the ``n``
+    rollouts of its group (those in D⁺) whose starts lie nearest its own. The label is the row's chunk as an offset
+    from its own start, flown from the context's start: at τ = 0 the group's rollouts hover alike, so the chunk a
+    context should get is decided by φ alone, not by where the flight already is."""
+    near = _nearest_in_group(rows, demos, n)
+    out = [(c, 0, f, t) for (t, f, _), others in zip(rows, near, strict=True) for c in others]
     return np.array(out, dtype=np.int64).reshape(-1, 4)
 
 
@@ -222,27 +228,19 @@ def shared_window_samples(
     τ > 0 where that rollout is within ``gap`` metres of the row's (ours). Where two rollouts of a group still fly
     together the context cannot tell their futures apart, so as at the start only φ can; the label is the row's
     chunk as an offset from its own p_τ, flown from the context's."""
-    members: dict[int, list[int]] = {}
-    for t, _, g, _ in rows:
-        if (t, 0) in demos.frame_index and t not in members.setdefault(g, []):
-            members[g].append(t)
+    near = _nearest_in_group([r[:3] for r in rows], demos, n)
     out = []
-    for t, f, g, starts in rows:
-        others = [c for c in members.get(g, []) if c != t]
-        if (t, 0) not in demos.frame_index or not others:
-            continue
-        gaps = [float(np.linalg.norm(demos.position_at(c, 0) - demos.position_at(t, 0))) for c in others]
-        for i in np.argsort(gaps, kind="stable")[:n]:
-            c = others[i]
-            near = [
-                int(s)
-                for s in starts
-                if s > 0
-                and (c, int(s)) in demos.frame_index
-                and np.linalg.norm(demos.position_at(c, s) - demos.position_at(t, s)) <= gap
-            ]
-            out += [(c, s, f, t) for s in near]
+    for (t, f, _, starts), others in zip(rows, near, strict=True):
+        for c in others:
+            out += [(c, int(s), f, t) for s in starts if s > 0 and _together(demos, c, t, int(s), gap)]
     return np.array(out, dtype=np.int64).reshape(-1, 4)
+
+
+def _together(demos: Demonstrations, context: int, label: int, step: int, gap: float) -> bool:
+    """Whether ``context`` has a frame at ``step`` and flies within ``gap`` metres of ``label`` there."""
+    if (context, step) not in demos.frame_index:
+        return False
+    return float(np.linalg.norm(demos.position_at(context, step) - demos.position_at(label, step))) <= gap
 
 
 def read_d_plus(
