@@ -1,0 +1,8 @@
+train:
+  objectives:
+    flow_matching:
+      shared_starts: 8
+      shared_weight: 3
+  methods:
+    stl_sft: {steps: 2000}
+    logic_vla: {steps: 1000, optim: {lr: 1.0e-4, window_gap: 1.0}}
