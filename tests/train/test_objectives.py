@@ -213,3 +213,22 @@ def test_without_reversed_windows_every_window_is_judged_in_the_satisfying_conte
     for w, (pos, neg, _) in enumerate(np.repeat(PAIRS, 2, axis=0)):
         own = _window_steps(processor, demos, a_pos[w], pos, pos)
         assert own & _window_steps(processor, demos, a_neg[w], neg, pos)
+
+
+def test_a_reversed_gap_keeps_the_reversed_windows_where_the_two_rollouts_fly_close():
+    demos, cfg = demonstrations(), config()
+    processor = Processor(cfg, NORM)
+    pair = PAIRS[:1]  # (1 ≻ 0)
+    gaps = {
+        st: float(np.linalg.norm(demos.position_at(1, st) - demos.position_at(0, st)))
+        for st in demos.flight_steps_of(0)
+    }
+    limit = float(np.median(list(gaps.values())))
+    assert min(gaps.values()) < limit < max(gaps.values())  # the toy pair both nears and parts
+    s = objective_config(windows=1, reversed_windows=8, pairs_per_step=1, window_gap=None, reversed_gap=limit)
+    _, a_pos, a_neg, _, _ = pair_batch(processor, demos, pair, s, torch.Generator().manual_seed(0), DEVICE)
+    for w in range(1, 9):  # window 0 in o⁺ (no gap there), windows 1.. 8 in o⁻
+        steps = _window_steps(processor, demos, a_neg[w], 0, 0) & _window_steps(processor, demos, a_pos[w], 1, 0)
+        assert steps and all(gaps[st] <= limit for st in steps)
+    # without it the reversed windows take window_gap's candidates (here every flight step)
+    assert objective_config(reversed_windows=1).reversed_gap is None

@@ -44,6 +44,7 @@ class ObjectiveConfig:
     shared_weight: int = 1  # ours: how many times each shared-start sample enters the draw
     shared_gap: float | None = None  # ours: shared windows past the start where the rollouts are this close (m)
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
+    reversed_gap: float | None = None  # ours: m: reversed windows only where ‖p⁺_τ − p⁻_τ‖ ≤ this (None: window_gap)
 
     @property
     def windows_per_pair(self) -> int:
@@ -68,6 +69,7 @@ class ObjectiveConfig:
         draws = fm.noise_draws if fm else 1
         horizon = ipo.window_horizon if ipo else None
         reversed_windows = ipo.reversed_windows if ipo else 0
+        reversed_gap = ipo.reversed_gap if ipo else None
         return cls(
             common.batch_size,
             common.state_noise,
@@ -80,6 +82,7 @@ class ObjectiveConfig:
             shared_weight=fm.shared_weight if fm else 1,
             shared_gap=fm.shared_gap if fm else None,
             reversed_windows=reversed_windows,
+            reversed_gap=reversed_gap,
         )
 
 
@@ -92,14 +95,17 @@ def _batch(
     device: torch.device,
     shift: np.ndarray | None = None,
     labels: np.ndarray | None = None,
+    context_origin: bool = False,
 ) -> dict[str, Any]:
     """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
     demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn). ``labels`` (B,): the
-    trajectories whose chunks, as offsets from their own p_τ, label the observations of ``traj`` (default: theirs)."""
+    trajectories whose chunks label the observations of ``traj`` (default: theirs), as offsets from the label's own
+    p_τ ("fly as that rollout flew", the shared starts) or, with ``context_origin``, from the context's p_τ ("fly to
+    where that rollout flew", IPO's a⁺ and a⁻)."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
     label = traj if labels is None else labels
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(label, steps, strict=True)])
-    origin = origins(demos, label, steps) + (0.0 if shift is None else shift)
+    origin = origins(demos, traj if context_origin else label, steps) + (0.0 if shift is None else shift)
     batch["actions"] = processor.normalizer.actions(chunks, origin)
     return {k: v.to(device) for k, v in batch.items()}
 
@@ -210,18 +216,16 @@ def pair_batch(
         near = demos.comparable_steps(pos, neg, s.window_gap, s.window_horizon)
         drawn = [(pos, step) for step in pair_windows(near, s.windows, generator)]
         if s.reversed_windows:
-            back = demos.comparable_steps(neg, pos, s.window_gap, s.window_horizon)
+            gap = s.window_gap if s.reversed_gap is None else s.reversed_gap
+            back = demos.comparable_steps(neg, pos, gap, s.window_horizon)
             drawn += [(neg, step) for step in pair_windows(back, s.reversed_windows, generator)]
         for context, step in drawn:
             contexts.append(context), steps.append(step), pos_traj.append(pos), neg_traj.append(neg)
             formulas.append(demos.formulas[int(formula)])
     contexts, steps = np.array(contexts), np.array(steps)
-    batch = demos.observed(processor, contexts, steps, formulas)
-    origin = origins(demos, contexts, steps)
-    chunks = lambda trajs: np.stack([demos.chunk_at(t, st) for t, st in zip(trajs, steps, strict=True)])  # noqa: E731
-    batch["actions"] = processor.normalizer.actions(chunks(pos_traj), origin)
-    batch = {k: v.to(device) for k, v in batch.items()}
-    a_neg = processor.normalizer.actions(chunks(neg_traj), origin).to(device)
+    batch = _batch(processor, demos, contexts, steps, formulas, device, labels=np.array(pos_traj), context_origin=True)
+    neg_chunks = np.stack([demos.chunk_at(t, st) for t, st in zip(neg_traj, steps, strict=True)])
+    a_neg = processor.normalizer.actions(neg_chunks, origins(demos, contexts, steps)).to(device)
     w = s.windows_per_pair
     eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(w, dim=0).to(device)
     gamma = sample_time(len(pairs), generator).repeat_interleave(w).to(device)
