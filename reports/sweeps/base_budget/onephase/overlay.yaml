@@ -1,0 +1,3 @@
+train:
+  methods:
+    base_scratch: {steps: 8250}
