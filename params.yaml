@@ -195,6 +195,8 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       window_horizon: null   # ours: W_i only at steps <= this, where φ decides (null: any flight step, the paper)
       reversed_windows: 0    # ours: windows per pair judged in the violating rollout's context o⁻, where the context
                              # favours a⁻ and only φ can prefer a⁺ (0: all |W_i| in o⁺, the paper)
+      flight_weight: 0.0     # ours: weight of flow matching on the satisfying rollouts' whole flights beside IPO
+                             # (the anchor guards a⁺ only in W_i; 0: the paper)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from and trains on, its DVC deps (checked against

@@ -413,6 +413,7 @@ class IpoParams(ParamsSection):
     window_gap: float | None = Field(gt=0)  # m: W_i only where the two rollouts are this close (None: any step)
     window_horizon: int | None = Field(ge=0)  # ours: W_i only at steps <= this, where φ decides (None: any step)
     reversed_windows: int = Field(ge=0)  # ours: windows per pair judged in o⁻, where only φ prefers a⁺ (0: the paper)
+    flight_weight: float = Field(ge=0)  # ours: flow matching on p⁺'s whole flight beside IPO (0: the paper)
     pairs_per_step: int = Field(ge=1)
     validation_pairs: float = Field(ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
 

@@ -213,3 +213,40 @@ def test_without_reversed_windows_every_window_is_judged_in_the_satisfying_conte
     for w, (pos, neg, _) in enumerate(np.repeat(PAIRS, 2, axis=0)):
         own = _window_steps(processor, demos, a_pos[w], pos, pos)
         assert own & _window_steps(processor, demos, a_neg[w], neg, pos)
+
+
+def test_the_flight_term_adds_flow_matching_on_the_satisfying_rollouts_to_stage_2(monkeypatch):
+    from lvla.train import objectives
+
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    reference = Policy(cfg)
+    reference.load_state_dict(policy.state_dict())
+    processor = Processor(cfg, NORM)
+    plain = objective_config(windows=2, pairs_per_step=3)
+    with_flight = objective_config(windows=2, pairs_per_step=3, flight_weight=0.5)
+    a, logs_a, n_a = ipo_step(
+        policy, reference, processor, demos, PAIRS, plain, torch.Generator().manual_seed(4), DEVICE
+    )
+    g = torch.Generator().manual_seed(4)
+    b, logs_b, n_b = ipo_step(policy, reference, processor, demos, PAIRS, with_flight, g, DEVICE)
+    assert "flight_loss" not in logs_a and logs_b["flight_loss"] > 0 and n_b == n_a * 3 // 2
+    # the IPO part draws the same pairs, windows and noise first; the flight term comes on top, weighted
+    torch.testing.assert_close(b, a + 0.5 * torch.tensor(logs_b["flight_loss"]))
+    assert logs_b["ipo"] == logs_a["ipo"]
+    # the flight term's contexts are the satisfying rollouts' own flight steps, labelled with their own chunks
+    seen = []
+
+    def recording(processor, demos, traj, steps, formulas, device, shift=None, labels=None):
+        seen.append((traj.tolist(), steps.tolist(), formulas, labels))
+        return real(processor, demos, traj, steps, formulas, device, shift, labels)
+
+    real = objectives._batch
+    monkeypatch.setattr(objectives, "_batch", recording)
+    fm = objectives.flight_loss(policy, processor, demos, PAIRS, with_flight, torch.Generator().manual_seed(0), DEVICE)
+    assert fm.ndim == 0 and fm.requires_grad
+    ((traj, steps, formulas, labels),) = seen
+    assert traj == [1, 1, 3, 3, 5, 5] and labels is None
+    assert all(st in demos.flight_steps_of(t) for t, st in zip(traj, steps, strict=True))
+    assert formulas == [demos.formulas[f] for f in (0, 0, 0, 0, 1, 1)]

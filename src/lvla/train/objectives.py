@@ -44,6 +44,7 @@ class ObjectiveConfig:
     shared_weight: int = 1  # ours: how many times each shared-start sample enters the draw
     shared_gap: float | None = None  # ours: shared windows past the start where the rollouts are this close (m)
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
+    flight_weight: float = 0.0  # ours: weight of flow matching on the satisfying rollouts' whole flights in Stage 2
 
     @property
     def windows_per_pair(self) -> int:
@@ -68,6 +69,7 @@ class ObjectiveConfig:
         draws = fm.noise_draws if fm else 1
         horizon = ipo.window_horizon if ipo else None
         reversed_windows = ipo.reversed_windows if ipo else 0
+        flight_weight = ipo.flight_weight if ipo else 0.0
         return cls(
             common.batch_size,
             common.state_noise,
@@ -80,6 +82,7 @@ class ObjectiveConfig:
             shared_weight=fm.shared_weight if fm else 1,
             shared_gap=fm.shared_gap if fm else None,
             reversed_windows=reversed_windows,
+            flight_weight=flight_weight,
         )
 
 
@@ -249,7 +252,34 @@ def ipo_step(
         cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta, s.anchor_weight
     )
     logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
-    return loss, logs, 2 * p * w
+    if not s.flight_weight:
+        return loss, logs, 2 * p * w
+    flight = flight_loss(policy, processor, demos, picked, s, generator, device)
+    return loss + s.flight_weight * flight, logs | {"flight_loss": float(flight.detach())}, 3 * p * w
+
+
+def flight_loss(
+    policy: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    pairs: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+) -> torch.Tensor:
+    """Ours: flow matching on each pair's satisfying rollout under its φ, at ``windows_per_pair`` steps drawn over
+    its whole flight. The anchor guards a⁺ only in the pair's windows; this keeps the rest of the flight while IPO
+    (with reversed windows, far from the reference) moves the policy."""
+    traj, steps, formulas = [], [], []
+    for pos, _, formula in pairs:
+        flight = demos.flight_steps_of(int(pos))
+        for i in torch.randint(len(flight), (s.windows_per_pair,), generator=generator).tolist():
+            traj.append(int(pos)), steps.append(flight[i]), formulas.append(demos.formulas[int(formula)])
+    shift = _shift(s, len(traj), generator)
+    batch = _batch(processor, demos, np.array(traj), np.array(steps), formulas, device, shift)
+    noise = _noise(tuple(batch["actions"].shape), generator).to(device)
+    loss, _ = policy(batch, noise=noise, time=sample_time(len(traj), generator).to(device))
+    return loss
 
 
 @torch.no_grad()
