@@ -416,6 +416,7 @@ class IpoParams(ParamsSection):
     reversed_gap: float | None = Field(
         gt=0
     )  # ours: m: reversed windows only where the rollouts are this close (None: window_gap)
+    flight_weight: float = Field(ge=0)  # ours: flow matching on p⁺'s whole flight beside IPO (0: the paper)
     pairs_per_step: int = Field(ge=1)
     validation_pairs: float = Field(ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
 
