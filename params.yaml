@@ -197,8 +197,9 @@ train:                       # stages train@<method> (lvla.train.methods): one D
                              # favours a⁻ and only φ can prefer a⁺ (0: all |W_i| in o⁺, the paper)
       reversed_gap: null     # ours: m: reversed windows only where ||p+ - p-|| <= this, where the two contexts
                              # coincide (null: window_gap)
-      flight_weight: 0.0     # ours: weight of flow matching on the satisfying rollouts' whole flights beside IPO
-                             # (the anchor guards a⁺ only in W_i; 0: the paper)
+      flight_weight: 0.0     # ours: weight of flow matching on the satisfying rollouts' whole flights beside IPO (0: the
+                             # paper); IPO's β-scaled gradient is ~50x flow matching's, so 1 is invisible and 50 holds
+                             # the flight (reports/sweeps/formula_levers.md, "Third sitting")
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from and trains on, its DVC deps (checked against
