@@ -3,7 +3,8 @@
 # states each, and the paper's execution horizon (40 actions per query), whose rollouts run about four times
 # faster than at the default 10. Its numbers are not the default run's: the base is under-trained at 300 + 50
 # steps and flies worse at 40 actions per query (reports/sweeps/base.md). Resized with the default for issue 31
-# (whose ~100-minute default it divides by about eight); not yet timed on a fresh clone at these settings.
+# (whose ~100-minute default it divides by about eight); a fresh clone's `make repro PROFILE=quick` took 19 min 23 s
+# with the install on the 2-vCPU AMD EPYC (2026-12-22).
 curate:
   entries:                   # the default's first 12 / 20 / 12 entries (it has 24 / 40 / 24)
     seen: 12
