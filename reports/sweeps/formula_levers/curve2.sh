@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: curve2.sh NAME METHOD: fly every snapshot of a screen2.sh screen on Seen (with the swapped twins)
+# usage: curve2.sh NAME METHOD: fly every snapshot of a `KEEP_SNAPSHOTS=1 screen.sh` screen on Seen (with the swapped twins)
 set -eo pipefail
 NAME=$1; M=$2
 source /tmp/screens/env.sh

@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: screen.sh NAME OVERLAY|- [logic]   (runs in /tmp/screen; Seen only; base.pt must be checked out)
+# usage: [SFT_FROM=name] [KEEP_SNAPSHOTS=1] screen.sh NAME OVERLAY|- [logic]   (runs in /tmp/screen; Seen only; base.pt must be checked out)
 set -eo pipefail
 NAME=$1; OVERLAY=$2; LOGIC=$3
 source /tmp/screens/env.sh
@@ -28,5 +28,7 @@ for m in $methods; do
   eval "$c" > $OUT/eval_$m.log 2>&1
   lvla diagnose policy $m --split seen --parts probe > $OUT/probe_$m.log 2>&1 || true
   cp artifacts/models/$m.pt $OUT/$m.pt
+  # KEEP_SNAPSHOTS=1 (the third sitting's screens) keeps the method's snapshots for curve2.sh
+  if [ -n "$KEEP_SNAPSHOTS" ]; then rm -rf $OUT/snapshots_$m; cp -r artifacts/snapshots/$m $OUT/snapshots_$m; fi
 done
 echo "wall $(( $(date +%s) - start )) s" > $OUT/wall.log
