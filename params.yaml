@@ -183,6 +183,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       shared_starts: 0       # ours: at τ = 0 a D⁺ chunk also labels this many nearest starts of its group (0: off, the paper)
       shared_weight: 1       # ours: each shared-start sample enters the draw this many times
       shared_gap: null       # ours: m: shared labels also at later window starts where two rollouts are this close (null: τ = 0 only)
+      shared_merge: null     # ours: shared labels merge onto their own rollout's path over this many actions (null: never)
     smooth:
       beta: 10.0             # inverse temperature of the smooth robustness ρ̃
     ipo:

@@ -394,6 +394,10 @@ class FlowMatchingParams(ParamsSection):
     # ours: with shared_starts, also label the later window starts where the two rollouts are within this many
     # metres (None: the start only); routes part after the first chunk, so the choice is made there too
     shared_gap: float | None = Field(gt=0)
+    # ours: with shared_starts, a shared label merges onto its own rollout's path over this many actions (None: it
+    # keeps the start's offset all along, so the flight it teaches runs beside the demonstrated one, where later
+    # contexts were never seen); eval.actions_per_query actions is one query
+    shared_merge: int | None = Field(ge=1)
 
 
 class SmoothParams(ParamsSection):

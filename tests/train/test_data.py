@@ -69,6 +69,33 @@ def test_a_shared_start_is_labelled_with_the_other_rollouts_chunk_from_its_own_s
     assert not torch.equal(shared["actions"], own_1["actions"])
 
 
+def test_merged_chunks_close_the_offset_linearly_then_run_on_the_label_path():
+    from lvla.train.objectives import merged_chunks
+
+    chunks = np.zeros((1, 4, 3))  # the label rollout hovers at its start (the origin) for four actions
+    offset = np.array([[0.4, -0.2, 0.0]])  # the context starts 0.4 m east, 0.2 m south of it
+    out = merged_chunks(chunks, offset, 2)
+    # taken from the context's start (+offset): action 1 keeps half the offset, action 2 on reaches the label path
+    np.testing.assert_allclose(out[0] + offset[0], [[0.2, -0.1, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0, 0, 0]])
+
+
+def test_a_merged_shared_start_flies_onto_the_other_rollouts_path():
+    from lvla.train.objectives import _batch
+
+    demos, cfg = demonstrations(), config(scene_input="assets", spec_input="none")
+    demos.positions[1] = demos.positions[1] + np.array([0.2, -0.1, 0.0])  # rollout 1 starts elsewhere
+    processor = Processor(cfg, NORM)
+    shared = _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE, labels=np.array([0]), merge=1)
+    metres = processor.normalizer.positions(shared["actions"], demos.position_at(1, 0)[None])  # from 1's start
+    np.testing.assert_allclose(metres[0].numpy(), demos.chunk_at(0, 0), atol=1e-5)  # exactly rollout 0's positions
+    unmerged = _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE, labels=np.array([0]))
+    own = _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE, merge=1)  # own samples: no change
+    assert not torch.allclose(shared["actions"], unmerged["actions"])
+    torch.testing.assert_close(
+        own["actions"], _batch(processor, demos, np.array([1]), np.array([0]), None, DEVICE)["actions"]
+    )
+
+
 def test_a_shared_start_weight_repeats_only_the_shared_start_samples(tmp_path):
     import pyarrow as pa
 

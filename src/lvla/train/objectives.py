@@ -43,6 +43,7 @@ class ObjectiveConfig:
     shared_starts: int = 0  # ours: shared-start samples per D⁺ row in flow matching (the smooth objective: none)
     shared_weight: int = 1  # ours: how many times each shared-start sample enters the draw
     shared_gap: float | None = None  # ours: shared windows past the start where the rollouts are this close (m)
+    shared_merge: int | None = None  # ours: actions over which a shared label merges onto its rollout's path
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
     reversed_gap: float | None = None  # ours: m: reversed windows only where ‖p⁺_τ − p⁻_τ‖ ≤ this (None: window_gap)
     flight_weight: float = 0.0  # ours: weight of flow matching on the satisfying rollouts' whole flights in Stage 2
@@ -83,6 +84,7 @@ class ObjectiveConfig:
             shared_starts=fm.shared_starts if fm else 0,
             shared_weight=fm.shared_weight if fm else 1,
             shared_gap=fm.shared_gap if fm else None,
+            shared_merge=fm.shared_merge if fm else None,
             reversed_windows=reversed_windows,
             reversed_gap=reversed_gap,
             flight_weight=flight_weight,
@@ -99,18 +101,31 @@ def _batch(
     shift: np.ndarray | None = None,
     labels: np.ndarray | None = None,
     context_origin: bool = False,
+    merge: int | None = None,
 ) -> dict[str, Any]:
     """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
     demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn). ``labels`` (B,): the
     trajectories whose chunks label the observations of ``traj`` (default: theirs), as offsets from the label's own
     p_τ ("fly as that rollout flew", the shared starts) or, with ``context_origin``, from the context's p_τ ("fly to
-    where that rollout flew", IPO's a⁺ and a⁻)."""
+    where that rollout flew", IPO's a⁺ and a⁻); with ``merge`` (ours) a label from another rollout closes its offset
+    linearly over its first ``merge`` actions, so it ends on that rollout's own path."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
     label = traj if labels is None else labels
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(label, steps, strict=True)])
+    if merge is not None and labels is not None:
+        chunks = merged_chunks(chunks, origins(demos, traj, steps) - origins(demos, label, steps), merge)
     origin = origins(demos, traj if context_origin else label, steps) + (0.0 if shift is None else shift)
     batch["actions"] = processor.normalizer.actions(chunks, origin)
     return {k: v.to(device) for k, v in batch.items()}
+
+
+def merged_chunks(chunks: np.ndarray, offset: np.ndarray, merge: int) -> np.ndarray:
+    """(B, K, 3): a label rollout's chunks, still to be taken as offsets from its own start, for contexts ``offset``
+    (B, 3) away (context − label start). Action k is moved by −min(1, (k + 1) / merge)·offset, so from the context's
+    start the flight closes the offset linearly over ``merge`` actions and then runs on the labelling rollout's own
+    path, whose later contexts the policy has seen (without it the flight runs beside that path all along)."""
+    closed = np.minimum(1.0, np.arange(1, chunks.shape[1] + 1) / merge)
+    return chunks - closed[None, :, None] * offset[:, None, :]
 
 
 def _shift(s: ObjectiveConfig, rows: int, generator: torch.Generator) -> np.ndarray | None:
@@ -143,7 +158,7 @@ def flow_matching_step(
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
     labels = rows[:, 3] if rows.shape[1] > 3 else None
     shift = _shift(s, len(rows), generator)
-    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, shift, labels)
+    batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, shift, labels, merge=s.shared_merge)
     if s.noise_draws == 1:
         noise = _noise(tuple(batch["actions"].shape), generator).to(device)
         loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
