@@ -44,15 +44,15 @@ def test_pair_windows_lie_where_the_rollouts_are_comparable():
 
 
 def test_shared_starts_give_each_chunk_the_nearest_other_starts_of_its_group():
-    from lvla.train.data import shared_start_samples
+    from lvla.train.data import nearest_in_group, shared_start_samples
 
     demos = demonstrations()
     demos.positions[2] = demos.positions[2] + np.array([0.3, 0.0, 0.0])  # 0.3 m from the others' common start
     rows = [(0, 0, 7), (1, 1, 7), (2, 0, 7), (3, 1, 8)]  # (traj, formula, group); rollout 3 is alone in group 8
     # row 0: rollout 1 at 0 m beats 2 at 0.3 m; row 1: 0 beats 2; row 2: 0 and 1 both 0.3 m, the first kept
     expected = [[1, 0, 0, 0], [0, 0, 1, 1], [0, 0, 0, 2]]
-    np.testing.assert_array_equal(shared_start_samples(rows, demos, 1), expected)
-    assert shared_start_samples(rows, demos, 2).tolist()[:2] == [[1, 0, 0, 0], [2, 0, 0, 0]]
+    np.testing.assert_array_equal(shared_start_samples(rows, nearest_in_group(rows, demos, 1)), expected)
+    assert shared_start_samples(rows, nearest_in_group(rows, demos, 2)).tolist()[:2] == [[1, 0, 0, 0], [2, 0, 0, 0]]
 
 
 def test_a_shared_start_is_labelled_with_the_other_rollouts_chunk_from_its_own_start():
@@ -114,14 +114,14 @@ def test_a_shared_start_weight_repeats_only_the_shared_start_samples(tmp_path):
 
 
 def test_shared_windows_label_later_steps_only_where_the_two_rollouts_still_fly_together():
-    from lvla.train.data import shared_window_samples
+    from lvla.train.data import nearest_in_group, shared_window_samples
 
     demos = demonstrations()
     steps = [s for s in demos.flight_steps_of(0) if s > 0 and (1, s) in demos.frame_index]
     apart = {s: float(np.linalg.norm(demos.position_at(0, s) - demos.position_at(1, s))) for s in steps}
     gap = 1.0  # rollouts 0 and 1 part: 0.69 m apart at τ = 10, 1.39 m at τ = 20
     rows = [(0, 0, 7, [0, *steps]), (1, 1, 7, [0, *steps])]
-    out = shared_window_samples(rows, demos, 1, gap)
+    out = shared_window_samples(rows, demos, gap, nearest_in_group([r[:3] for r in rows], demos, 1))
     expected = [[1, s, 0, 0] for s in steps if apart[s] <= gap] + [[0, s, 1, 1] for s in steps if apart[s] <= gap]
     assert expected == [[1, 10, 0, 0], [0, 10, 1, 1]]  # never τ = 0: that is the shared starts' own
     assert out.tolist() == expected

@@ -195,7 +195,7 @@ def read_demonstrations(
     )
 
 
-def _nearest_in_group(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> list[list[int]]:
+def nearest_in_group(rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int) -> list[list[int]]:
     """For each row (traj, formula, group): the ``n`` other rollouts of its group (those in D⁺ with a start frame)
     whose starts lie nearest its own, ties in first-seen order; none where the row's own start is not rendered."""
     members: dict[int, list[int]] = {}
@@ -210,31 +210,23 @@ def _nearest_in_group(rows: Sequence[tuple[int, int, int]], demos: Demonstration
     return out
 
 
-def shared_start_samples(
-    rows: Sequence[tuple[int, int, int]], demos: Demonstrations, n: int, near: list[list[int]] | None = None
-) -> np.ndarray:
-    """(M, 4) int: (context traj, 0, formula_id, label traj) for each D⁺ row (traj, formula, group) and the ``n``
-    rollouts of its group (those in D⁺) whose starts lie nearest its own. The label is the row's chunk as an offset
-    from its own start, flown from the context's start: at τ = 0 the group's rollouts hover alike, so the chunk a
-    context should get is decided by φ alone, not by where the flight already is."""
-    near = _nearest_in_group(rows, demos, n) if near is None else near
+def shared_start_samples(rows: Sequence[tuple[int, int, int]], near: list[list[int]]) -> np.ndarray:
+    """(M, 4) int: (context traj, 0, formula_id, label traj) for each D⁺ row (traj, formula, group) and the
+    rollouts of its group whose starts lie nearest its own (``near``, from :func:`nearest_in_group`). The label is
+    the row's chunk as an offset from its own start, flown from the context's start: at τ = 0 the group's rollouts
+    hover alike, so the chunk a context should get is decided by φ alone, not by where the flight already is."""
     out = [(c, 0, f, t) for (t, f, _), others in zip(rows, near, strict=True) for c in others]
     return np.array(out, dtype=np.int64).reshape(-1, 4)
 
 
 def shared_window_samples(
-    rows: Sequence[tuple[int, int, int, Sequence[int]]],
-    demos: Demonstrations,
-    n: int,
-    gap: float,
-    near: list[list[int]] | None = None,
+    rows: Sequence[tuple[int, int, int, Sequence[int]]], demos: Demonstrations, gap: float, near: list[list[int]]
 ) -> np.ndarray:
     """(M, 4) int: (context traj, τ, formula_id, label traj) past the start: for each D⁺ row (traj, formula, group,
-    window starts) and each of the ``n`` rollouts of its group whose starts lie nearest its own, every window start
+    window starts) and each rollout of its group whose start lies nearest its own (``near``), every window start
     τ > 0 where that rollout is within ``gap`` metres of the row's (ours). Where two rollouts of a group still fly
     together the context cannot tell their futures apart, so as at the start only φ can; the label is the row's
     chunk as an offset from its own p_τ, flown from the context's."""
-    near = _nearest_in_group([r[:3] for r in rows], demos, n) if near is None else near
     out = []
     for (t, f, _, starts), others in zip(rows, near, strict=True):
         for c in others:
@@ -262,11 +254,11 @@ def read_d_plus(
         return samples
     own = np.concatenate([samples, samples[:, :1]], axis=1)  # the label is the context's own chunk
     keyed = [(r["traj_id"], r["formula_id"], r["group_id"]) for r in rows]
-    near = _nearest_in_group(keyed, data, shared_starts)  # once: both samplers label from the same neighbours
-    shared = shared_start_samples(keyed, data, shared_starts, near)
+    near = nearest_in_group(keyed, data, shared_starts)  # once: both samplers label from the same neighbours
+    shared = shared_start_samples(keyed, near)
     if shared_gap is not None:
         windows = [(*key, r["window_starts"]) for key, r in zip(keyed, rows, strict=True)]
-        shared = np.concatenate([shared, shared_window_samples(windows, data, shared_starts, shared_gap, near)])
+        shared = np.concatenate([shared, shared_window_samples(windows, data, shared_gap, near)])
     return np.concatenate([own, np.tile(shared, (shared_weight, 1))])
 
 

@@ -7,7 +7,7 @@ resumed run continues the same stream.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -100,23 +100,30 @@ def _batch(
     device: torch.device,
     shift: np.ndarray | None = None,
     labels: np.ndarray | None = None,
-    context_origin: bool = False,
     merge: int | None = None,
 ) -> dict[str, Any]:
     """The batch of (traj, step) samples; ``shift`` (B, 3) displaces each observed position (the chunk stays the
     demonstration's, so its offsets lead back to the demonstrated path: a recovery to learn). ``labels`` (B,): the
     trajectories whose chunks label the observations of ``traj`` (default: theirs), as offsets from the label's own
-    p_τ ("fly as that rollout flew", the shared starts) or, with ``context_origin``, from the context's p_τ ("fly to
-    where that rollout flew", IPO's a⁺ and a⁻); with ``merge`` (ours) a label from another rollout closes its offset
-    linearly over its first ``merge`` actions, so it ends on that rollout's own path."""
+    p_τ ("fly as that rollout flew", the shared starts); with ``merge`` (ours) a label from another rollout closes
+    its offset linearly over its first ``merge`` actions, so it ends on that rollout's own path."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
     label = traj if labels is None else labels
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(label, steps, strict=True)])
     if merge is not None and labels is not None:
         chunks = merged_chunks(chunks, origins(demos, traj, steps) - origins(demos, label, steps), merge)
-    origin = origins(demos, traj if context_origin else label, steps) + (0.0 if shift is None else shift)
+    origin = origins(demos, label, steps) + (0.0 if shift is None else shift)
     batch["actions"] = processor.normalizer.actions(chunks, origin)
     return {k: v.to(device) for k, v in batch.items()}
+
+
+def label_actions(
+    processor: Processor, demos: Demonstrations, labels: Sequence[int], steps: np.ndarray, origin: np.ndarray
+) -> torch.Tensor:
+    """(B, K, 3) normalised: the chunks of the ``labels`` trajectories at ``steps`` as offsets from ``origin``
+    (B, 3), the context's p_τ for IPO's a⁺ and a⁻ ("fly to where that rollout flew")."""
+    chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(labels, steps, strict=True)])
+    return processor.normalizer.actions(chunks, origin)
 
 
 def merged_chunks(chunks: np.ndarray, offset: np.ndarray, merge: int) -> np.ndarray:
@@ -241,9 +248,11 @@ def pair_batch(
             contexts.append(context), steps.append(step), pos_traj.append(pos), neg_traj.append(neg)
             formulas.append(demos.formulas[int(formula)])
     contexts, steps = np.array(contexts), np.array(steps)
-    batch = _batch(processor, demos, contexts, steps, formulas, device, labels=np.array(pos_traj), context_origin=True)
-    neg_chunks = np.stack([demos.chunk_at(t, st) for t, st in zip(neg_traj, steps, strict=True)])
-    a_neg = processor.normalizer.actions(neg_chunks, origins(demos, contexts, steps)).to(device)
+    batch = demos.observed(processor, contexts, steps, formulas, None)
+    origin = origins(demos, contexts, steps)  # both chunks from the context's own p_τ
+    batch["actions"] = label_actions(processor, demos, pos_traj, steps, origin)
+    batch = {k: v.to(device) for k, v in batch.items()}
+    a_neg = label_actions(processor, demos, neg_traj, steps, origin).to(device)
     w = s.windows_per_pair
     eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(w, dim=0).to(device)
     gamma = sample_time(len(pairs), generator).repeat_interleave(w).to(device)
