@@ -272,6 +272,10 @@ train:                       # stages train@<method> (lvla.train.methods): one D
 eval:                        # stages eval@<method>: closed-loop rollouts of every entry x initial state
   actions_per_query: 10      # first actions of each chunk executed at rate_hz before re-querying (<= policy.chunk);
                              # 10 chosen on Seen for base (reports/sweeps/base.md, "Execution horizon"); the paper executes 40
+  noise_scale: 0.5          # ours: ε ~ N(0, noise_scale² I) at inference (1: the paper; profiles/paper.yaml). Chosen
+                             # on Seen with the base (NL task 69.4 / 75.0 / 84.7 / 77.8 / 81.9 % at 1 / 0.75 / 0.5 /
+                             # 0.25 / 0; collisions 5.6 -> 0): most failed tasks were near misses of a target box
+                             # (reports/sweeps/formula_levers.md, "Fourth sitting")
   bootstrap_resamples: 2000  # percentile bootstrap of every rate
   confidence: 0.95
 

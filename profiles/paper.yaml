@@ -27,6 +27,7 @@ curate:
     initial_states: 10
 eval:
   actions_per_query: 40      # Section "Evaluation procedure": 40 actions executed before re-querying
+  noise_scale: 1.0           # ε ~ N(0, I), the flow-matching prior as trained (ours in the default: 0.5)
 policy:                      # LoRA as the paper (on our small model; the paper adapts a 2B VLM)
   lora_prefix_rank: 16
   lora_expert_rank: 32

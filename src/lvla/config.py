@@ -486,6 +486,9 @@ class EvalParams(ParamsSection):
     """Closed-loop evaluation (stages ``eval@<method>``); an episode has ``monitor.episode_steps`` samples."""
 
     actions_per_query: int = Field(ge=1)  # actions of each chunk executed before the next query (<= policy.chunk)
+    # ours: ε ~ N(0, noise_scale² I) at inference (1: the paper's N(0, I)); a narrower draw keeps the chunks nearer
+    # the flow's centre, where the near misses of the target boxes come from its tails
+    noise_scale: float = Field(ge=0)
     bootstrap_resamples: int = Field(ge=100)  # percentile bootstrap of every rate
     confidence: float = Field(gt=0, lt=1)  # level of the bootstrap intervals
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
@@ -93,6 +95,22 @@ def test_rollout_shape_seeds_and_outcomes(setup):
     assert not np.allclose(records[0]["trajectory"][1:], records[1]["trajectory"][1:])
     again = _roll(setup, [_entry(1, 2)])
     np.testing.assert_array_equal(records[0]["trajectory"], again[0]["trajectory"])
+
+
+def test_noise_scale_zero_makes_the_flight_depend_on_the_seed_only_through_the_disturbance(setup):
+    policy, processor, xml = setup
+    still = EvalConfig(20, 6, 32, sim_config(sigma_w=0.0), noise_scale=0.0)  # no disturbance, ε = 0
+    with torch.no_grad():
+        records = rollout_warehouse(policy, processor, xml, one_box(), [_entry(1, 2)], still, ("x", "y", "z"))
+        drawn = rollout_warehouse(
+            policy, processor, xml, one_box(), [_entry(1, 2)], replace(still, noise_scale=1.0), ("x", "y", "z")
+        )
+    # starts 0.05 m apart: with ε = 0 the untrained policy gives both nearly the same offsets, so the flights stay
+    # 0.05 m apart
+    gap = records[1]["trajectory"] - records[0]["trajectory"]
+    np.testing.assert_allclose(gap, np.broadcast_to([0.0, 0.05, 0.0], gap.shape), atol=2e-3)
+    drawn_gap = drawn[1]["trajectory"] - drawn[0]["trajectory"]
+    assert np.abs(drawn_gap - [0.0, 0.05, 0.0]).max() > 0.01  # each seed's own ε moves them apart
 
 
 def test_rollouts_table_has_the_schema_and_sorts(setup):

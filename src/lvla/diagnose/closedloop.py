@@ -21,14 +21,12 @@ from lvla.scenes.model import Warehouse
 from lvla.stl.robustness import robustness
 
 
-def rollouts(
-    policy, processor, xml: str, warehouse: Warehouse, entries: list[Entry], s: EvalConfig, noise_scale: float = 1.0
-) -> list[dict]:
+def rollouts(policy, processor, xml: str, warehouse: Warehouse, entries: list[Entry], s: EvalConfig) -> list[dict]:
     """One raw record per (entry, start) of one warehouse: ids, targets, formula, trajectory (H+1, 3), commands
     (H+1, 3), collision flags (H,), the geom kinds hit per step, the query steps and their chunks (Q, K, 3)."""
     sim = TracingSimulator(xml, s.sim, resolution=s.resolution)
     with torch.no_grad():
-        queries = fly(policy, processor, sim, warehouse, entries, s, noise_scale)
+        queries = fly(policy, processor, sim, warehouse, entries, s)
     trajectories, commands = sim.trajectory(), sim.command_array()
     sim.close()
     steps = np.asarray([q for q, _ in queries])
@@ -70,9 +68,7 @@ def closed_loop(
     s = variant.settings(cfg.eval, policy.cfg.chunk)
     out = []
     for env in progress(sorted(per_env), f"closed loop {variant.name}", len(per_env)):
-        records = rollouts(
-            policy, processor, inputs.mjcf[env], inputs.scenes.warehouses[env], per_env[env], s, variant.noise_scale
-        )
+        records = rollouts(policy, processor, inputs.mjcf[env], inputs.scenes.warehouses[env], per_env[env], s)
         out += [
             r | {"env_id": env, "family": inputs.family(env, r["task_id"]), "rho": _rho(r, cfg.signals)}
             for r in records

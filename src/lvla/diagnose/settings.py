@@ -37,7 +37,7 @@ class Variant:
     name: str = "eval"
     actions_per_query: int | None = None
     sigma_w: float | None = None
-    noise_scale: float = 1.0
+    noise_scale: float | None = None
 
     def settings(self, s: EvalConfig, chunk: int) -> EvalConfig:
         """The eval's settings with this variant's changes; the executed actions must fit in the chunk."""
@@ -45,7 +45,8 @@ class Variant:
         if not 1 <= apq <= chunk:
             raise ParamsError(f"--variants {self.name}: actions per query must lie in [1, {chunk}] (policy.chunk)")
         sim = s.sim if self.sigma_w is None else replace(s.sim, sigma_w=self.sigma_w)
-        return replace(s, actions_per_query=apq, sim=sim)
+        noise = s.noise_scale if self.noise_scale is None else self.noise_scale
+        return replace(s, actions_per_query=apq, sim=sim, noise_scale=noise)
 
 
 def parse_variant(text: str) -> Variant:

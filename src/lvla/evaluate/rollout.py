@@ -33,6 +33,7 @@ class EvalConfig:
     actions_per_query: int
     resolution: int  # camera frames (px)
     sim: SimConfig
+    noise_scale: float = 1.0  # ours: the flow-matching noise ε is drawn from N(0, noise_scale² I) (1: the paper)
 
     @classmethod
     def from_params(cls, params: Any) -> EvalConfig:
@@ -43,6 +44,7 @@ class EvalConfig:
             params.eval.actions_per_query,
             params.render.resolution,
             SimConfig.from_params(params.sim, params.rate_hz),
+            params.eval.noise_scale,
         )
 
 
@@ -83,13 +85,12 @@ def fly(
     warehouse: Warehouse,
     entries: list[Entry],
     s: EvalConfig,
-    noise_scale: float = 1.0,
 ) -> list[tuple[int, np.ndarray]]:
     """The closed loop: reset ``sim`` to every entry's starts and seeds, query the policy on the latest observation,
     execute the first ``actions_per_query`` actions of its chunk, until ``episode_steps`` steps have run.
 
-    Returns (query step, chunks (B, K, 3) in metres) of every query. ``noise_scale`` scales the flow-matching
-    noise (1: the policy as trained; a diagnostic variant otherwise).
+    Returns (query step, chunks (B, K, 3) in metres) of every query. ``s.noise_scale`` scales the flow-matching
+    noise the Euler integration starts from (1: as trained, the paper).
     """
     flat = flatten_entries(entries)
     seeds = [e.seeds[i] for e, i in flat]
@@ -105,8 +106,8 @@ def fly(
             obs["ego"], obs["room"], instructions, formulas, states, np.full(len(flat), done), [warehouse] * len(flat)
         )
         noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators])
-        if noise_scale != 1.0:
-            noise = noise * noise_scale
+        if s.noise_scale != 1.0:
+            noise = noise * s.noise_scale
         chunk = processor.normalizer.metres(policy.sample_actions(batch, noise=noise), states[:, :3])
         n = min(s.actions_per_query, s.episode_steps - done)
         sim.execute(chunk[:, :n])
