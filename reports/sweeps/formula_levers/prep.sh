@@ -8,7 +8,7 @@ cd /tmp/screen
 dvc checkout 2>&1 | tail -3 || true
 : > /tmp/screens/cmds.txt
 touch artifacts/models/stl_sft.pt artifacts/models/logic_vla.pt  # dry runs only check that deps exist
-for s in curate train@stl_sft train@logic_vla eval@stl_sft eval@logic_vla eval@base; do dvc repro --dry --single-item $s >> /tmp/screens/cmds.txt 2>&1 || true; done
+for s in curate train@stl_sft train@logic_vla eval@stl_sft eval@logic_vla eval@base; do dvc repro --dry --force --single-item $s >> /tmp/screens/cmds.txt 2>&1 || true; done
 rm -f artifacts/models/stl_sft.pt artifacts/models/logic_vla.pt
 grep -c '^>' /tmp/screens/cmds.txt
 python - <<'PY'

@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: [SFT_FROM=name] [KEEP_SNAPSHOTS=1] screen.sh NAME OVERLAY|- [logic]   (runs in /tmp/screen; Seen only; base.pt must be checked out)
+# usage: [SFT_FROM=name] [KEEP_SNAPSHOTS=1] [SKIP_SUPERVISION=1] screen.sh NAME OVERLAY|- [logic]   (runs in /tmp/screen; Seen only; base.pt must be checked out)
 set -eo pipefail
 NAME=$1; OVERLAY=$2; LOGIC=$3
 source /tmp/screens/env.sh
@@ -13,7 +13,7 @@ start=$(date +%s)
 cp params.yaml $OUT/params.used.yaml
 cmd() { grep -A1 "Running stage '$1'" /tmp/screens/cmds.txt | grep '^>' | sed 's/^> //'; }
 eval "$(cmd curate)" > $OUT/curate.log 2>&1
-timeout 240 lvla diagnose supervision --out $OUT > $OUT/supervision.log 2>&1 || echo "supervision: rc $?" >> $OUT/supervision.log
+[ -n "$SKIP_SUPERVISION" ] || timeout 240 lvla diagnose supervision --out $OUT > $OUT/supervision.log 2>&1 || echo "supervision: rc $?" >> $OUT/supervision.log
 methods="stl_sft"; [ "$LOGIC" = logic ] && methods="stl_sft logic_vla"
 for m in $methods; do
   if [ "$m" = stl_sft ] && [ -n "$SFT_FROM" ]; then  # reuse a screen's Stage 1 (same overlay for it)
