@@ -105,9 +105,7 @@ def fly(
         batch = processor.observations(
             obs["ego"], obs["room"], instructions, formulas, states, np.full(len(flat), done), [warehouse] * len(flat)
         )
-        noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators])
-        if s.noise_scale != 1.0:
-            noise = noise * s.noise_scale
+        noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators]) * s.noise_scale
         chunk = processor.normalizer.metres(policy.sample_actions(batch, noise=noise), states[:, :3])
         n = min(s.actions_per_query, s.episode_steps - done)
         sim.execute(chunk[:, :n])

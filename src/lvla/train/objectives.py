@@ -109,20 +109,33 @@ def _batch(
     its offset linearly over its first ``merge`` actions, so it ends on that rollout's own path."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
     label = traj if labels is None else labels
-    chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(label, steps, strict=True)])
-    if merge is not None and labels is not None:
-        chunks = merged_chunks(chunks, origins(demos, traj, steps) - origins(demos, label, steps), merge)
-    origin = origins(demos, label, steps) + (0.0 if shift is None else shift)
-    batch["actions"] = processor.normalizer.actions(chunks, origin)
+    start = origins(demos, label, steps)
+    merging = merge is not None and labels is not None
+    offset = origins(demos, traj, steps) - start if merging else None
+    origin = start + (0.0 if shift is None else shift)
+    batch["actions"] = label_actions(processor, demos, label, steps, origin, offset, merge if merging else None)
+    return _on(batch, device)
+
+
+def _on(batch: dict[str, torch.Tensor], device: torch.device) -> dict[str, torch.Tensor]:
     return {k: v.to(device) for k, v in batch.items()}
 
 
 def label_actions(
-    processor: Processor, demos: Demonstrations, labels: Sequence[int], steps: np.ndarray, origin: np.ndarray
+    processor: Processor,
+    demos: Demonstrations,
+    labels: Sequence[int],
+    steps: np.ndarray,
+    origin: np.ndarray,
+    offset: np.ndarray | None = None,
+    merge: int | None = None,
 ) -> torch.Tensor:
     """(B, K, 3) normalised: the chunks of the ``labels`` trajectories at ``steps`` as offsets from ``origin``
-    (B, 3), the context's p_τ for IPO's a⁺ and a⁻ ("fly to where that rollout flew")."""
+    (B, 3), the context's p_τ for IPO's a⁺ and a⁻ ("fly to where that rollout flew"); with ``merge`` each chunk
+    first closes ``offset`` (B, 3) over its first ``merge`` actions (:func:`merged_chunks`)."""
     chunks = np.stack([demos.chunk_at(int(t), int(s)) for t, s in zip(labels, steps, strict=True)])
+    if merge is not None:
+        chunks = merged_chunks(chunks, offset, merge)
     return processor.normalizer.actions(chunks, origin)
 
 
@@ -251,7 +264,7 @@ def pair_batch(
     batch = demos.observed(processor, contexts, steps, formulas, None)
     origin = origins(demos, contexts, steps)  # both chunks from the context's own p_τ
     batch["actions"] = label_actions(processor, demos, pos_traj, steps, origin)
-    batch = {k: v.to(device) for k, v in batch.items()}
+    batch = _on(batch, device)
     a_neg = label_actions(processor, demos, neg_traj, steps, origin).to(device)
     w = s.windows_per_pair
     eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(w, dim=0).to(device)
