@@ -69,6 +69,8 @@ crate:                       # stage `crate`: CRATE certified demonstrations (pa
   a_max: 10.0                # m/s² per axis
   dirichlet_kappa: null      # κ for w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
   max_trajectories_per_task: 20
+  shared_starts: null        # ours: the draws of a task fly from this many fixed starts, so rollouts of one start share
+                             # their first observation and only φ tells their first chunks apart (null: one start each)
   solver:
     box_margin: 0.005        # m: boxes shrunk inside the solver so solutions meet the real bounds exactly
     limit_margin: 0.001      # v_max, a_max scaled by 1 - this inside the solver

@@ -179,6 +179,7 @@ class CrateParams(ParamsSection):
     a_max: float = Field(gt=0)  # m/s² per axis
     dirichlet_kappa: float | None = Field(gt=0)  # κ of w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
     max_trajectories_per_task: int = Field(ge=1)
+    shared_starts: int | None = Field(ge=1)  # ours: fixed starts per instance that its draws share (null: each its own)
     solver: CrateSolverParams
 
     @model_validator(mode="after")

@@ -1,7 +1,10 @@
 """CRATE on one problem instance: routes → corridors → timings → randomized Bézier QPs → trajectories.
 
 Randomization touches only the objective (attractors α_q = clip_{B_q}(b_q + σ h_q ⊙ η)), the start
-s_0 ~ U(S) and the time allocation (T ~ U[T_lo, T_hi], optional Dirichlet weights). Draws are
+s_0 ~ U(S) and the time allocation (T ~ U[T_lo, T_hi], optional Dirichlet weights). With ``shared_starts``
+(ours) the instance first draws that many starts and draw i flies from start i mod n: the rollouts of one start
+share their whole first observation, so at τ = 0 only the formula can tell their chunks apart (branch
+demonstrations branching at the start); the attractor draws are the same as without it. Draws are
 grouped by (timing, route): every draw of a group reuses the group's QP factorization. Groups
 run timing-major (all routes at the first timing, then the next timing, ...), and planning stops
 once ``max_trajectories`` trajectories are kept, so the kept set spreads over every route.
@@ -45,6 +48,7 @@ class CrateConfig:
     rate_hz: float
     max_trajectories: int
     qp: QPConfig
+    shared_starts: int | None = None  # ours: the draws of an instance start from this many fixed s_0 (None: each its own)
 
     @classmethod
     def from_params(cls, crate: Any, rate_hz: float) -> CrateConfig:
@@ -104,6 +108,14 @@ def _corridors(instance: Instance, spec: CrateConfig, counts: Counter) -> list[C
     return corridors
 
 
+def _shared_starts(instance: Instance, n: int | None, key: tuple) -> np.ndarray | None:
+    """(n, 3) starts s_0 ~ U(S) shared by the instance's draws, or None."""
+    if n is None:
+        return None
+    rng = np.random.default_rng(derive_seed(*key, "shared_starts"))
+    return rng.uniform(instance.start[0], instance.start[1], size=(n, 3))
+
+
 def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[list[Trajectory], dict[str, int]]:
     """Up to ``spec.max_trajectories`` admissible trajectories and the per-step counts."""
     counts: Counter = Counter(routes_found=0, corridors_discarded=0, qp_draws=0, qp_infeasible=0, qp_inaccurate=0)
@@ -111,6 +123,7 @@ def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[lis
     inner = np.stack([inner_box(t) for t in instance.targets])
     kept: list[Trajectory] = []
     key = (seed, "crate", instance.env_id, instance.task_id)
+    shared = _shared_starts(instance, spec.shared_starts, key)
     for timing in range(spec.timings_per_route):
         for route, corridor in enumerate(corridors):
             if len(kept) >= spec.max_trajectories:
@@ -128,6 +141,8 @@ def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[lis
                 draw_seed = derive_seed(*key, route, draw_id)
                 rng = np.random.default_rng(draw_seed)
                 start = rng.uniform(instance.start[0], instance.start[1])
+                if shared is not None:  # drawn all the same, so the attractors below match the unshared draw's
+                    start = shared[draw_id % len(shared)]
                 ctrl, status = qp.solve(start, _attractors(corridor.boxes, spec.sigma, rng))
                 counts["qp_draws"] += 1
                 if ctrl is None:
