@@ -5,6 +5,7 @@ source /tmp/screens/env.sh
 export PYTHONPATH=/tmp/screen2/src PREFECT_HOME=/tmp/screen2/.prefect
 cd /tmp/screen2
 OUT=/tmp/screens/cs4; mkdir -p $OUT
+dvc repro curate pretrain_encoder > $OUT/data_repro.log 2>&1
 cmd() { grep -A1 "Running stage '$1'" /tmp/screens/cmds.txt | grep '^>' | sed 's/^> //'; }
 python - <<'PY'
 import pyarrow.compute as pc, pyarrow.parquet as pq
