@@ -1,0 +1,6 @@
+curate: {max_formulas_per_group: 48}
+train:
+  objectives:
+    ipo: {reversed_windows: 4, anchor_weight: 10.0, flight_weight: 50.0}
+  methods:
+    logic_vla: {steps: 600, optim: {lr: 1.0e-4, window_gap: 1.0}}
