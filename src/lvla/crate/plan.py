@@ -48,7 +48,7 @@ class CrateConfig:
     rate_hz: float
     max_trajectories: int
     qp: QPConfig
-    shared_starts: int | None = None  # ours: the draws of an instance start from this many fixed s_0 (None: each its own)
+    shared_starts: int | None = None  # ours: draws start from this many fixed s_0 per instance (None: each its own)
 
     @classmethod
     def from_params(cls, crate: Any, rate_hz: float) -> CrateConfig:
