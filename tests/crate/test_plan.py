@@ -86,14 +86,14 @@ def test_random_instances_never_yield_an_inadmissible_trajectory(seed, n_obstacl
     _independently_admissible(trajectories, instance, SMALL)
 
 
-def test_shared_starts_give_every_draw_one_of_n_starts_and_keep_the_attractor_draws():
+def test_shared_starts_give_every_draw_one_of_n_starts_and_keep_the_draws_and_their_seeds():
     instance, spec = two_walls(), replace(SMALL, shared_starts=2)
     shared, _ = plan_instance(instance, spec, seed=5)
     alone, _ = plan_instance(instance, SMALL, seed=5)
     _independently_admissible(shared, instance, spec)
     starts = {tuple(t.position[0]) for t in shared}
     assert len(starts) == 2 and len(shared) == len(alone)
-    # draw i flies from start i mod 2: the draws of one start share their whole first sample
-    by_draw = {t.draw: tuple(t.position[0]) for t in shared}
-    assert all(by_draw[d] == by_draw[e] for d in by_draw for e in by_draw if d % 2 == e % 2)
+    # draw i flies from start i mod 2, on every route: the draws of one start share their whole first sample
+    start_of = {t.draw % 2: tuple(t.position[0]) for t in shared}
+    assert all(tuple(t.position[0]) == start_of[t.draw % 2] for t in shared)
     assert [(t.route, t.timing, t.draw, t.seed) for t in shared] == [(t.route, t.timing, t.draw, t.seed) for t in alone]
