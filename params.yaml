@@ -179,6 +179,8 @@ train:                       # stages train@<method> (lvla.train.methods): one D
     ema_decay: 0.999         # the checkpoint holds the moving average of the weights (warm-up 1+t/10+t)
     snapshots: 5             # copies of the weights every 20 % of training (`lvla diagnose curve`)
     precision: fp32          # fp32 | bf16 autocast (`lvla bench policy` prints both)
+    spec_projection_init: random   # ours: random | zero: the fresh W_p of Z_φ on the STL-blind base (zero: one
+                             # constant token at every training seed)
   objectives:                # per objective: train@<method> depends only on its method's objective
     flow_matching:
       noise_draws: 1         # ours: flow draws (ε, t) per context on one prefix encoding (openpi: 1)
@@ -186,6 +188,7 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       shared_weight: 1       # ours: each shared-start sample enters the draw this many times
       shared_gap: null       # ours: m: shared labels also at later window starts where two rollouts are this close (null: τ = 0 only)
       shared_merge: null     # ours: shared labels merge onto their own rollout's path over this many actions (null: never)
+      spec_dropout: 0.0      # ours: share of rows trained with φ left out, for classifier-free guidance (eval.guidance)
     smooth:
       beta: 10.0             # inverse temperature of the smooth robustness ρ̃
     ipo:
@@ -278,6 +281,7 @@ eval:                        # stages eval@<method>: closed-loop rollouts of eve
                              # on Seen with the base (NL task 69.4 / 75.0 / 84.7 / 77.8 / 81.9 % at 1 / 0.75 / 0.5 /
                              # 0.25 / 0; collisions 5.6 -> 0): most failed tasks were near misses of a target box
                              # (reports/sweeps/formula_levers.md, "Fourth sitting")
+  guidance: 1.0              # ours: classifier-free guidance weight w on φ, v_∅ + w (v_φ − v_∅) (1: none, the paper)
   bootstrap_resamples: 2000  # percentile bootstrap of every rate
   confidence: 0.95
 

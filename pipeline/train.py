@@ -77,7 +77,8 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
         params.monitor.episode_steps,
     )
     init = io.init if method.init else None
-    policy, normalizer, reference = build_policy(method, cfg, init, io.stl_encoder, seed)
+    zero_spec = params.train.common.spec_projection_init == "zero"
+    policy, normalizer, reference = build_policy(method, cfg, init, io.stl_encoder, seed, zero_spec)
     normalizer = normalizer or fit_normalizer(demos, cfg.use_time)  # base: the statistics of all demonstrations
     policy.to(device)
     if reference is not None:

@@ -378,6 +378,9 @@ class TrainCommonParams(ParamsSection):
     ema_decay: float = Field(ge=0, lt=1)  # 0: keep the last weights; else their moving average (lvla.train.ema)
     snapshots: int = Field(ge=1)  # evenly spaced copies of the weights, the last the final (the learning curve)
     precision: Literal["fp32", "bf16"]  # bf16: autocast of the forward pass (pays from width 256 on this CPU)
+    # ours: how a method starting from the STL-blind base initialises the fresh projection W_p of Z_φ (random:
+    # PyTorch's default; zero: Z_φ enters as one constant token, the same at every training seed)
+    spec_projection_init: Literal["random", "zero"]
 
 
 class FlowMatchingParams(ParamsSection):
@@ -399,6 +402,9 @@ class FlowMatchingParams(ParamsSection):
     # keeps the start's offset all along, so the flight it teaches runs beside the demonstrated one, where later
     # contexts were never seen); eval.actions_per_query actions is one query
     shared_merge: int | None = Field(ge=1)
+    # ours, off at 0: the share of rows trained with φ left out, so the policy also learns the STL-blind velocity
+    # v_∅ that classifier-free guidance (eval.guidance) sets v_φ against; STL-conditioned policies only
+    spec_dropout: float = Field(ge=0, lt=1)
 
 
 class SmoothParams(ParamsSection):
@@ -490,6 +496,9 @@ class EvalParams(ParamsSection):
     # ours: ε ~ N(0, noise_scale² I) at inference (1: the paper's N(0, I)); a narrower draw keeps the chunks nearer
     # the flow's centre, where the near misses of the target boxes come from its tails
     noise_scale: float = Field(ge=0)
+    # ours: classifier-free guidance v_∅ + w (v_φ − v_∅) on φ at inference, v_∅ the velocity with φ left out
+    # (1: none, the paper); an STL-blind policy ignores it
+    guidance: float = Field(ge=0)
     bootstrap_resamples: int = Field(ge=100)  # percentile bootstrap of every rate
     confidence: float = Field(gt=0, lt=1)  # level of the bootstrap intervals
 

@@ -92,7 +92,7 @@ class Replay(torch.nn.Module):
         super().__init__()
         self.cfg, self.actions, self.at = CFG, actions, 0
 
-    def sample_actions(self, batch: dict, noise: torch.Tensor) -> torch.Tensor:
+    def sample_actions(self, batch: dict, noise: torch.Tensor, guidance: float = 1.0) -> torch.Tensor:
         n = noise.shape[0]
         out = self.actions[self.at : self.at + n]
         self.at = (self.at + n) % len(self.actions)
@@ -107,6 +107,6 @@ class Blind(torch.nn.Module):
         super().__init__()
         self.cfg = CFG
 
-    def sample_actions(self, batch: dict, noise: torch.Tensor) -> torch.Tensor:
+    def sample_actions(self, batch: dict, noise: torch.Tensor, guidance: float = 1.0) -> torch.Tensor:
         text = batch["text_ids"].float().mean(dim=1, keepdim=True)[:, :, None]
         return noise + batch["state"][:, None, :3] + 0.01 * text

@@ -127,7 +127,7 @@ class StraightAhead(torch.nn.Module):
         super().__init__()
         self.cfg = SMALL
 
-    def sample_actions(self, batch: dict, noise: torch.Tensor) -> torch.Tensor:
+    def sample_actions(self, batch: dict, noise: torch.Tensor, guidance: float = 1.0) -> torch.Tensor:
         k = torch.arange(1, self.cfg.chunk + 1, dtype=torch.float32)
         offsets = torch.zeros(noise.shape)
         offsets[:, :, 0] = 0.1 * k / NORM.action_std[0]

@@ -73,6 +73,44 @@ def test_shapes_and_formula_sensitivity(spec, location):
     assert (not torch.equal(a1, a2)) == (spec != "none")  # only an STL-aware variant reads the formula
 
 
+@pytest.mark.parametrize(("spec", "location"), VARIANTS)
+def test_guidance_sets_the_formula_velocity_against_the_blind_one(spec, location):
+    # one Euler step, so a chunk is x_1 − v and guidance's v_∅ + w (v_φ − v_∅) is linear in w:
+    # a(w) = a(0) + w (a(1) − a(0)); w = 1 is the unguided sampler bit for bit, w = 0 ignores φ
+    cfg = replace(SMALL, spec_input=spec, spec_location=location, inference_steps=1)
+    torch.manual_seed(0)
+    policy = Policy(cfg).eval()
+    noise, _ = _fixed(cfg)
+    chunks = {w: policy.sample_actions(_batch(cfg, F1), noise=noise, guidance=w) for w in (0.0, 1.0, 3.0)}
+    assert torch.equal(chunks[1.0], policy.sample_actions(_batch(cfg, F1), noise=noise))
+    torch.testing.assert_close(chunks[3.0], chunks[0.0] + 3.0 * (chunks[1.0] - chunks[0.0]), rtol=0, atol=1e-5)
+    blind_other = policy.sample_actions(_batch(cfg, F2), noise=noise, guidance=0.0)
+    torch.testing.assert_close(blind_other, chunks[0.0], rtol=0, atol=1e-6)  # φ left out: F2 samples as F1
+    if spec == "none":  # an STL-blind policy has nothing to guide
+        assert torch.equal(chunks[3.0], chunks[1.0])
+    else:
+        assert not torch.allclose(chunks[3.0], chunks[1.0])
+
+
+@pytest.mark.parametrize(("spec", "location"), VARIANTS[:3])
+def test_rows_with_phi_dropped_train_the_blind_velocity_and_the_rest_the_formulas(spec, location):
+    cfg = replace(SMALL, spec_input=spec, spec_location=location)
+    torch.manual_seed(0)
+    policy = Policy(cfg).eval()
+    noise, time = _fixed(cfg)
+    batch = _batch(cfg)
+    read, _ = policy(batch, reduction="none", noise=noise, time=time)
+    dropped = torch.tensor([True, False, True])
+    mixed, _ = policy({**batch, "spec_dropped": dropped}, reduction="none", noise=noise, time=time)
+    blind = [
+        policy.velocity(policy.encode_prefix(batch, blind=True), noisy_actions(batch["actions"], noise, time), time)
+    ]
+    want_blind = (blind[0] - velocity_target(batch["actions"], noise)).pow(2).mean(dim=(1, 2))
+    torch.testing.assert_close(mixed[dropped], want_blind[dropped], rtol=0, atol=1e-6)
+    torch.testing.assert_close(mixed[~dropped], read[~dropped], rtol=0, atol=1e-6)
+    assert not torch.allclose(mixed[dropped], read[dropped])  # leaving φ out changes those rows' loss
+
+
 def test_forward_is_deterministic_with_fixed_noise_and_time():
     policy = Policy(SMALL)
     noise, time = _fixed(SMALL)

@@ -39,6 +39,20 @@ def test_base_into_stl_sft_keeps_every_shared_weight_and_loads_the_encoder(tmp_p
         assert torch.equal(own[f"stl_encoder.{key}"], value)
 
 
+def test_a_zero_spec_projection_gives_every_seed_the_same_constant_spec_tokens(tmp_path):
+    torch.manual_seed(0)
+    save_policy(tmp_path / "base.pt", Policy(config(spec_input="none")), NORM, extra={"method": {"name": "base"}})
+    cfg = method_policy_config(SFT, config())
+    save_encoder(Policy(cfg).stl_encoder, cfg.encoder, ("x", "y", "z"), tmp_path / "stl_encoder.pt")
+
+    def build(seed, zero):
+        return build_policy(SFT, cfg, tmp_path / "base.pt", tmp_path / "stl_encoder.pt", seed, zero)[0]
+
+    zeros = [build(seed, True).spec_projection for seed in (1, 2)]
+    assert all(not p.weight.any() and not p.bias.any() for p in zeros)
+    assert not torch.equal(build(1, False).spec_projection.weight, build(2, False).spec_projection.weight)
+
+
 def test_the_base_second_phase_continues_its_first_with_its_normaliser(tmp_path):
     second = method("base", steps=3)
     assert second.init == "base_scratch"

@@ -160,6 +160,26 @@ def test_steps_are_reproducible_from_the_generator():
     assert out[0] == out[1]
 
 
+@pytest.mark.parametrize("spec", ["graph", "none"])
+def test_spec_dropout_leaves_phi_out_of_a_share_of_the_rows_of_an_stl_aware_policy_only(spec, monkeypatch):
+    demos, cfg = demonstrations(), config(spec_input=spec)
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    seen = []
+    real = Policy.forward
+    monkeypatch.setattr(Policy, "forward", lambda self, batch, **kw: seen.append(batch) or real(self, batch, **kw))
+    samples = bc_samples(demos) if spec == "none" else _sft_samples(demos)
+    for p in (0.0, 0.5):
+        s = objective_config(batch_size=64, spec_dropout=p)
+        flow_matching_step(policy, Processor(cfg, NORM), demos, samples, s, torch.Generator().manual_seed(1), DEVICE)
+    plain, dropping = seen
+    assert "spec_dropped" not in plain  # off: no draw, the stream of every earlier run is kept
+    if spec == "none":  # an STL-blind policy has no φ to leave out, and its stream is kept too
+        assert "spec_dropped" not in dropping and torch.equal(dropping["actions"], plain["actions"])
+    else:
+        assert 0.3 < dropping["spec_dropped"].float().mean() < 0.7
+
+
 def test_a_displaced_observation_is_taught_the_way_back_to_the_demonstration():
     from lvla.train.objectives import _batch
 

@@ -34,6 +34,7 @@ class EvalConfig:
     resolution: int  # camera frames (px)
     sim: SimConfig
     noise_scale: float = 1.0  # ours: the flow-matching noise ε is drawn from N(0, noise_scale² I) (1: the paper)
+    guidance: float = 1.0  # ours: classifier-free guidance weight w on φ (Policy.sample_actions; 1: the paper)
 
     @classmethod
     def from_params(cls, params: Any) -> EvalConfig:
@@ -45,6 +46,7 @@ class EvalConfig:
             params.render.resolution,
             SimConfig.from_params(params.sim, params.rate_hz),
             params.eval.noise_scale,
+            params.eval.guidance,
         )
 
 
@@ -90,7 +92,8 @@ def fly(
     execute the first ``actions_per_query`` actions of its chunk, until ``episode_steps`` steps have run.
 
     Returns (query step, chunks (B, K, 3) in metres) of every query. ``s.noise_scale`` scales the flow-matching
-    noise the Euler integration starts from (1: as trained, the paper).
+    noise the Euler integration starts from (1: as trained, the paper); ``s.guidance`` is the classifier-free guidance
+    weight on φ (1: none, the paper).
     """
     flat = flatten_entries(entries)
     seeds = [e.seeds[i] for e, i in flat]
@@ -106,7 +109,9 @@ def fly(
             obs["ego"], obs["room"], instructions, formulas, states, np.full(len(flat), done), [warehouse] * len(flat)
         )
         noise = torch.stack([torch.randn(policy.cfg.chunk, 3, generator=g) for g in generators]) * s.noise_scale
-        chunk = processor.normalizer.metres(policy.sample_actions(batch, noise=noise), states[:, :3])
+        chunk = processor.normalizer.metres(
+            policy.sample_actions(batch, noise=noise, guidance=s.guidance), states[:, :3]
+        )
         n = min(s.actions_per_query, s.episode_steps - done)
         sim.execute(chunk[:, :n])
         queries.append((done, chunk))

@@ -138,12 +138,20 @@ class JointLayer(nn.Module):
         return self.prefix.finish(p, attended, None), k, v
 
     def expert_step(
-        self, a: torch.Tensor, cond: torch.Tensor, k_prefix: torch.Tensor, v_prefix: torch.Tensor, p_mask: torch.Tensor
+        self,
+        a: torch.Tensor,
+        cond: torch.Tensor,
+        k_prefix: torch.Tensor,
+        v_prefix: torch.Tensor,
+        p_mask: torch.Tensor,
+        a_mask: torch.Tensor | None = None,
     ) -> torch.Tensor:
-        """Expert tokens (B, A, W') attend to the prefix keys/values and to each other."""
+        """Expert tokens (B, A, W') attend to the prefix keys/values and to each other (those ``a_mask`` (B, A)
+        marks real; default all)."""
         q, k, v = self.expert.project(a, cond)
         keys, values = torch.cat([k_prefix, k], dim=2), torch.cat([v_prefix, v], dim=2)
-        mask = torch.cat([p_mask, torch.ones(a.shape[:2], dtype=torch.bool, device=a.device)], dim=1)
+        own = torch.ones(a.shape[:2], dtype=torch.bool, device=a.device) if a_mask is None else a_mask
+        mask = torch.cat([p_mask, own], dim=1)
         attended = F.scaled_dot_product_attention(q, keys, values, attn_mask=mask[:, None, None, :])
         return self.expert.finish(a, attended, cond)
 

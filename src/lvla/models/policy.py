@@ -29,6 +29,7 @@ from lvla.models.flow import euler, noisy_actions, sample_time, velocity_target
 from lvla.models.layers import JointLayer, LoRALinear, sinusoidal
 from lvla.models.scene import BOX_DIM, MAX_MENTIONS
 from lvla.models.stl_encoder import EncoderConfig, STLEncoder
+from lvla.models.tokenizer import SEP
 from lvla.models.vision import PatchEncoder
 
 ACTION_DIM = 3
@@ -158,46 +159,70 @@ class Policy(nn.Module):
             tokens = tokens + self.scene_mention(batch["scene_mentions"])
         return tokens
 
-    def prefix(self, batch: dict[str, Any], spec: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
-        """Prefix tokens (B, P, width) and their mask (B, P) of real tokens."""
+    def reads_spec(self, batch: dict[str, Any], blind: bool = False) -> torch.Tensor:
+        """(B,) the rows whose φ the policy reads: none when ``blind``, else all but ``batch["spec_dropped"]``
+        (classifier-free guidance's training rows with φ left out)."""
+        b = batch["text_ids"].shape[0]
+        if blind:
+            return torch.zeros(b, dtype=torch.bool, device=batch["text_ids"].device)
+        dropped = batch.get("spec_dropped")
+        return torch.ones(b, dtype=torch.bool, device=batch["text_ids"].device) if dropped is None else ~dropped
+
+    def prefix(
+        self, batch: dict[str, Any], spec: torch.Tensor | None, reads: torch.Tensor | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Prefix tokens (B, P, width) and their mask (B, P) of real tokens. A row not in ``reads`` (B,) has φ
+        masked out: its Z_φ tokens, or in the ``text`` variant the formula's tokens from ``<sep>`` on; a masked
+        token is one no other token attends to, so the row is exactly the STL-blind prefix."""
         text = self.token_embedding(batch["text_ids"]) + self.text_position[:, : batch["text_ids"].shape[1]]
+        text_mask = batch["text_mask"]
+        if reads is not None and self.cfg.spec_input == "text":
+            text_mask = text_mask & (reads[:, None] | (torch.cumsum(batch["text_ids"] == SEP, dim=1) == 0))
         parts = [
             (self.vision(batch["ego"], 0), None),
             (self.vision(batch["room"], 1), None),
-            (text, batch["text_mask"]),
+            (text, text_mask),
         ]
         if self.cfg.scene_input != "none":
             parts.append((self.scene_tokens(batch), batch["scene_mask"]))
         if self.state_projection is not None:
             parts.append((self.state_projection(batch["state"])[:, None], None))
         if spec is not None and self.cfg.spec_location == "prefix":
-            parts.append((spec, None))
+            parts.append((spec, None if reads is None else reads[:, None].expand(spec.shape[:2])))
         tokens = torch.cat([t for t, _ in parts], dim=1)
         masks = [torch.ones(t.shape[:2], dtype=torch.bool, device=t.device) if m is None else m for t, m in parts]
         return tokens, torch.cat(masks, dim=1)
 
-    def encode_prefix(self, batch: dict[str, Any]) -> dict[str, Any]:
-        """Everything the denoiser needs from an observation: per-layer prefix keys/values and mask."""
+    def encode_prefix(self, batch: dict[str, Any], blind: bool = False) -> dict[str, Any]:
+        """Everything the denoiser needs from an observation: per-layer prefix keys/values and mask. ``blind``
+        masks φ out of every row (its Z_φ tokens or formula text, :meth:`prefix`): the STL-blind conditional
+        v(x_t, t | o, l) that classifier-free guidance sets the formula's against (:meth:`sample_actions`)."""
         spec = self.spec_tokens(batch)
-        p, mask = self.prefix(batch, spec)
+        reads = self.reads_spec(batch, blind) if blind or "spec_dropped" in batch else None
+        p, mask = self.prefix(batch, spec, reads)
         kv = []
         for layer in self.layers:
             p, k, v = layer.prefix_step(p, mask)
             kv.append((k, v))
         expert_spec = spec if self.cfg.spec_location == "action_expert" else None
-        return {"kv": kv, "mask": mask, "expert_spec": expert_spec}
+        expert_mask = None
+        if expert_spec is not None and reads is not None:
+            expert_mask = reads[:, None].expand(expert_spec.shape[:2])
+        return {"kv": kv, "mask": mask, "expert_spec": expert_spec, "expert_mask": expert_mask}
 
     # -- denoiser ---------------------------------------------------------------------------------
     def velocity(self, cache: dict[str, Any], x_t: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
         """v_θ(x_t, t | o, l, φ): (B, K, 3)."""
         b, n = x_t.shape[0], self.cfg.action_tokens
         a = self.action_in(x_t.reshape(b, n, -1)) + self.action_position
-        extra = cache["expert_spec"]
+        extra, own_mask = cache["expert_spec"], None
         if extra is not None:
             a = torch.cat([extra, a], dim=1)
+            if cache.get("expert_mask") is not None:  # rows with φ left out: their spec tokens are masked
+                own_mask = torch.cat([cache["expert_mask"], torch.ones(b, n, dtype=torch.bool, device=a.device)], 1)
         cond = self.time_mlp(sinusoidal(t, self.cfg.expert_width))
         for layer, (k, v) in zip(self.layers, cache["kv"], strict=True):
-            a = layer.expert_step(a, cond, k, v, cache["mask"])
+            a = layer.expert_step(a, cond, k, v, cache["mask"], own_mask)
         return self.action_out(a[:, -n:]).reshape(b, self.cfg.chunk, ACTION_DIM)
 
     def forward(
@@ -239,18 +264,36 @@ class Policy(nn.Module):
             "kv": [(repeat(k), repeat(v)) for k, v in cache["kv"]],
             "mask": repeat(cache["mask"]),
             "expert_spec": None if cache["expert_spec"] is None else repeat(cache["expert_spec"]),
+            "expert_mask": None if cache["expert_mask"] is None else repeat(cache["expert_mask"]),
         }
         actions = repeat(batch["actions"])
         v = self.velocity(drawn, noisy_actions(actions, noise, time), time)
         return (v - velocity_target(actions, noise)).pow(2).mean(dim=(1, 2))
 
     @torch.no_grad()
-    def sample_actions(self, batch: dict[str, Any], noise: torch.Tensor | None = None) -> torch.Tensor:
-        """Chunks (B, K, 3) by Euler integration from noise, the prefix encoded once."""
+    def sample_actions(
+        self, batch: dict[str, Any], noise: torch.Tensor | None = None, guidance: float = 1.0
+    ) -> torch.Tensor:
+        """Chunks (B, K, 3) by Euler integration from noise, the prefix encoded once.
+
+        ``guidance`` w (ours; 1: the paper) integrates classifier-free guidance's v_∅ + w (v_φ − v_∅), v_∅ the
+        velocity with φ left out (:meth:`encode_prefix`), which training learns on the rows it drops φ from
+        (``batch["spec_dropped"]``, the objectives' ``spec_dropout``): w > 1 moves each step further in the
+        direction the formula moves it, at the cost of a second prefix and expert pass. An STL-blind policy
+        ignores it.
+        """
         cache = self.encode_prefix(batch)
         b = batch["ego"].shape[0]
         noise = torch.randn(b, self.cfg.chunk, ACTION_DIM, device=batch["ego"].device) if noise is None else noise
-        return euler(lambda x, t: self.velocity(cache, x, t), noise, self.cfg.inference_steps)
+        if guidance == 1.0 or self.cfg.spec_input == "none":
+            return euler(lambda x, t: self.velocity(cache, x, t), noise, self.cfg.inference_steps)
+        blind = self.encode_prefix(batch, blind=True)
+
+        def guided(x: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+            v_blind = self.velocity(blind, x, t)
+            return v_blind + guidance * (self.velocity(cache, x, t) - v_blind)
+
+        return euler(guided, noise, self.cfg.inference_steps)
 
 
 def set_trainable(policy: Policy) -> int:

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import torch
+from torch import nn
 
 from lvla.errors import ArtifactError, CheckpointMismatch
 from lvla.models.checkpoint import load_base_weights, load_policy
@@ -62,12 +63,20 @@ def method_policy_config(spec: MethodConfig, policy: PolicyConfig) -> PolicyConf
 
 
 def build_policy(
-    spec: MethodConfig, cfg: PolicyConfig, init_checkpoint: Path | None, encoder_checkpoint: Path | None, seed: int
+    spec: MethodConfig,
+    cfg: PolicyConfig,
+    init_checkpoint: Path | None,
+    encoder_checkpoint: Path | None,
+    seed: int,
+    zero_spec_projection: bool = False,
 ) -> tuple[Policy, Normalizer | None, Policy | None]:
     """(policy to train, inherited normalisation or None for base, frozen reference for Stage 2 or None).
 
     ``init_checkpoint`` is the checkpoint of method ``spec.init`` (unused by base), ``encoder_checkpoint``
     the pre-trained E_STL (read only by a graph variant with ``encoder: pretrained`` that is not Stage 2).
+    ``zero_spec_projection`` (ours) starts the fresh projection W_p, b_p at zero when the policy starts from an
+    STL-blind base: its Z_φ tokens then enter the base's prefix as one constant, the same at every training seed,
+    rather than as random tokens the base never saw (W_p still learns at once: its gradient is E_STL(φ)'s).
     """
     torch.manual_seed(seed)
     policy = Policy(cfg)
@@ -89,6 +98,9 @@ def build_policy(
         set_trainable(init)
         return init, normalizer, reference
     load_base_weights(policy, init.state_dict())
+    if zero_spec_projection and cfg.spec_input == "graph":
+        nn.init.zeros_(policy.spec_projection.weight)
+        nn.init.zeros_(policy.spec_projection.bias)
     if cfg.spec_input == "graph" and spec.encoder == "pretrained":
         encoder = load_encoder(encoder_checkpoint, expected_cfg=cfg.encoder)
         policy.stl_encoder.load_state_dict(encoder.state_dict())

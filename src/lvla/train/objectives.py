@@ -47,6 +47,7 @@ class ObjectiveConfig:
     reversed_windows: int = 0  # ours: IPO windows per pair judged in the violating rollout's context o⁻
     reversed_gap: float | None = None  # ours: m: reversed windows only where ‖p⁺_τ − p⁻_τ‖ ≤ this (None: window_gap)
     flight_weight: float = 0.0  # ours: weight of flow matching on the satisfying rollouts' whole flights in Stage 2
+    spec_dropout: float = 0.0  # ours: share of flow-matching rows trained with φ left out (classifier-free guidance)
 
     @property
     def windows_per_pair(self) -> int:
@@ -88,6 +89,7 @@ class ObjectiveConfig:
             reversed_windows=reversed_windows,
             reversed_gap=reversed_gap,
             flight_weight=flight_weight,
+            spec_dropout=fm.spec_dropout if fm else 0.0,
         )
 
 
@@ -108,12 +110,12 @@ def _batch(
     p_τ ("fly as that rollout flew", the shared starts); with ``merge`` (ours) a label from another rollout closes
     its offset linearly over its first ``merge`` actions, so it ends on that rollout's own path."""
     batch = demos.observed(processor, traj, steps, formulas, shift)
+    merge = None if labels is None else merge  # a rollout's own chunk starts at its context: nothing to merge
     label = traj if labels is None else labels
     start = origins(demos, label, steps)
-    merging = merge is not None and labels is not None
-    offset = origins(demos, traj, steps) - start if merging else None
+    offset = None if merge is None else origins(demos, traj, steps) - start
     origin = start + (0.0 if shift is None else shift)
-    batch["actions"] = label_actions(processor, demos, label, steps, origin, offset, merge if merging else None)
+    batch["actions"] = label_actions(processor, demos, label, steps, origin, offset, merge)
     return _on(batch, device)
 
 
@@ -179,6 +181,8 @@ def flow_matching_step(
     labels = rows[:, 3] if rows.shape[1] > 3 else None
     shift = _shift(s, len(rows), generator)
     batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, shift, labels, merge=s.shared_merge)
+    if s.spec_dropout and policy.cfg.spec_input != "none":  # drawn only then: other runs keep their stream
+        batch["spec_dropped"] = (torch.rand(len(rows), generator=generator) < s.spec_dropout).to(device)
     if s.noise_draws == 1:
         noise = _noise(tuple(batch["actions"].shape), generator).to(device)
         loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
