@@ -1,0 +1,4 @@
+train:
+  objectives:
+    flow_matching:
+      spec_dropout: 0.2
