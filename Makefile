@@ -59,7 +59,7 @@ repro: setup
 	$(BIN)/lvla timings
 
 # Two pytest workers: every test process runs one torch thread (tests/conftest.py), so one worker leaves the second
-# core idle. The tests that share the tiny chain's one run stay on one worker (tests/e2e/conftest.py).
+# core idle. The tiny chain runs once, on the first worker to need it; its copies are shared (tests/e2e/conftest.py).
 TEST_WORKERS ?= 2
 test: setup
 	$(BIN)/python -m pytest -q --durations=30 -n $(TEST_WORKERS) --dist loadgroup

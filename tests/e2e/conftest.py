@@ -1,13 +1,16 @@
 """Temporary copies of the repository in which `dvc repro` runs for real, on the tiny profile.
 
-The whole tiny chain runs once per test session (:func:`pipeline`); a test that only reads its outputs
-uses it directly, and a test that changes something gets its own copy of the finished run
-(:func:`ran_repo`), in which everything is already up to date. :func:`tiny_repo` is a fresh copy where
-nothing has run. All copies share one Prefect server (one ``PREFECT_HOME``), stopped at the end.
+The whole tiny chain runs once per test session (:func:`pipeline`), on whichever pytest-xdist worker asks
+first; every other worker waits for it and takes its own copy. A test that only reads its outputs uses it
+directly, and a test that changes something gets its own copy of the finished run (:func:`ran_repo`), in
+which everything is already up to date. :func:`tiny_repo` is a fresh copy where nothing has run. The copies
+of one worker share one Prefect server (one ``PREFECT_HOME``), stopped at the end.
 """
 
 from __future__ import annotations
 
+import fcntl
+import json
 import os
 import re
 import shutil
@@ -80,12 +83,29 @@ class Repo:
         path.write_text(yaml.safe_dump(data, sort_keys=False))
 
 
+# The modules whose tests on a copy take longest (`--durations`: 115 s and 40 s on the AMD machine), handed out
+# first so that neither worker is left with one of them at the end.
+_LONGEST_COPIES = ("test_reliability.py", "test_pipeline.py")
+
+
+def _longest_first(item: pytest.Item) -> int:
+    name = item.path.name
+    return _LONGEST_COPIES.index(name) if name in _LONGEST_COPIES else len(_LONGEST_COPIES)
+
+
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Under pytest-xdist (`make test`), every test that reads the tiny chain's one run goes to one worker: the
-    run is a session fixture, so a second worker would run the whole chain again."""
+    """Schedule the tiny chain's one run first and its copies last (`make test` runs `--dist loadgroup`).
+
+    The tests that read the run itself form one group, the largest work unit, so xdist hands it out first and
+    its worker starts the chain at once. Each test on a copy of the run (:func:`ran_repo`) is a unit of its own,
+    moved to the end: the other worker runs the rest of the suite meanwhile, and both share the copies once the
+    run is there (a worker that asks before waits for it, :func:`pipeline`)."""
+    copies = [item for item in items if "ran_repo" in getattr(item, "fixturenames", ())]
     for item in items:
-        if "pipeline" in getattr(item, "fixturenames", ()):
+        if "pipeline" in getattr(item, "fixturenames", ()) and item not in copies:
             item.add_marker(pytest.mark.xdist_group("tiny_run"))
+    copies.sort(key=_longest_first)
+    items[:] = [item for item in items if item not in copies] + copies
 
 
 def ran(proc: subprocess.CompletedProcess) -> set[str]:
@@ -118,14 +138,47 @@ def prefect_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     )
 
 
-@pytest.fixture(scope="session")
-def pipeline(tmp_path_factory: pytest.TempPathFactory, prefect_home: Path) -> tuple[Repo, subprocess.CompletedProcess]:
-    """The tiny chain, run once through `dvc repro` and committed: (the repository, the run's output)."""
-    repo = _fresh_copy(tmp_path_factory.mktemp("pipeline") / "lvla", prefect_home)
+def _shared_root(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -> Path:
+    """A folder every xdist worker of this session sees (the parent of the per-worker base folders)."""
+    base = tmp_path_factory.getbasetemp()
+    return base if worker_id == "master" else base.parent
+
+
+def _run_the_chain(shared: Path, prefect_home: Path) -> None:
+    """The tiny chain through `dvc repro`, committed, in ``shared/lvla``; its output beside it in ``first.json``."""
+    repo = _fresh_copy(shared / "lvla", prefect_home)
     first = repo.dvc("repro")
     repo.run("git", "add", "-A")
     repo.run("git", "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "tiny run")
-    return repo, first
+    (shared / "first.json").write_text(json.dumps({"args": first.args, "stdout": first.stdout, "stderr": first.stderr}))
+
+
+@pytest.fixture(scope="session")
+def pipeline(
+    tmp_path_factory: pytest.TempPathFactory, prefect_home: Path, worker_id: str
+) -> tuple[Repo, subprocess.CompletedProcess]:
+    """The tiny chain, run once through `dvc repro` and committed: (this worker's copy of it, the run's output).
+
+    The first worker to ask runs it under a file lock; a later one waits on the lock and copies the finished
+    run. A failed run is recorded, so the other worker fails at once with its message instead of running it
+    again."""
+    shared = _shared_root(tmp_path_factory, worker_id) / "tiny_run"
+    shared.mkdir(exist_ok=True)
+    failed = shared / "failed.txt"
+    with open(shared / "lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if failed.exists():
+            raise AssertionError(f"the tiny chain failed on another worker:\n{failed.read_text()}")
+        if not (shared / "first.json").exists():
+            try:
+                _run_the_chain(shared, prefect_home)
+            except BaseException as error:
+                failed.write_text(str(error))
+                raise
+    dest = tmp_path_factory.mktemp("pipeline") / "lvla"
+    shutil.copytree(shared / "lvla", dest, symlinks=True)
+    first = json.loads((shared / "first.json").read_text())
+    return Repo(dest, prefect_home), subprocess.CompletedProcess(first["args"], 0, first["stdout"], first["stderr"])
 
 
 @pytest.fixture
