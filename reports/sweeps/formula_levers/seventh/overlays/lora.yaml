@@ -1,0 +1,3 @@
+policy:
+  lora_prefix_rank: 16
+  lora_expert_rank: 32
