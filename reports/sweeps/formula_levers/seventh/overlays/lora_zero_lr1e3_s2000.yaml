@@ -1,0 +1,10 @@
+policy:
+  lora_prefix_rank: 16
+  lora_expert_rank: 32
+train:
+  common:
+    spec_projection_init: zero
+  methods:
+    stl_sft: {steps: 2000, optim: {lr: 1.0e-3}}
+    stl_sft_seed2: {steps: 2000, optim: {lr: 1.0e-3}}
+    stl_sft_seed3: {steps: 2000, optim: {lr: 1.0e-3}}
