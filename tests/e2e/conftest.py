@@ -138,10 +138,11 @@ def prefect_home(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     )
 
 
-def _shared_root(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -> Path:
-    """A folder every xdist worker of this session sees (the parent of the per-worker base folders)."""
+def _shared_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A folder every xdist worker of this session sees (the parent of the per-worker base folders); without
+    xdist, this session's own base folder."""
     base = tmp_path_factory.getbasetemp()
-    return base if worker_id == "master" else base.parent
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
 
 
 def _run_the_chain(shared: Path, prefect_home: Path) -> None:
@@ -154,15 +155,13 @@ def _run_the_chain(shared: Path, prefect_home: Path) -> None:
 
 
 @pytest.fixture(scope="session")
-def pipeline(
-    tmp_path_factory: pytest.TempPathFactory, prefect_home: Path, worker_id: str
-) -> tuple[Repo, subprocess.CompletedProcess]:
+def pipeline(tmp_path_factory: pytest.TempPathFactory, prefect_home: Path) -> tuple[Repo, subprocess.CompletedProcess]:
     """The tiny chain, run once through `dvc repro` and committed: (this worker's copy of it, the run's output).
 
     The first worker to ask runs it under a file lock; a later one waits on the lock and copies the finished
     run. A failed run is recorded, so the other worker fails at once with its message instead of running it
     again."""
-    shared = _shared_root(tmp_path_factory, worker_id) / "tiny_run"
+    shared = _shared_root(tmp_path_factory) / "tiny_run"
     shared.mkdir(exist_ok=True)
     failed = shared / "failed.txt"
     with open(shared / "lock", "w") as lock:
