@@ -100,12 +100,12 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     its worker starts the chain at once. Each test on a copy of the run (:func:`ran_repo`) is a unit of its own,
     moved to the end: the other worker runs the rest of the suite meanwhile, and both share the copies once the
     run is there (a worker that asks before waits for it, :func:`pipeline`)."""
-    copies = [item for item in items if "ran_repo" in getattr(item, "fixturenames", ())]
-    for item in items:
-        if "pipeline" in getattr(item, "fixturenames", ()) and item not in copies:
+    on_copy = [item for item in items if "ran_repo" in getattr(item, "fixturenames", ())]
+    rest = [item for item in items if "ran_repo" not in getattr(item, "fixturenames", ())]
+    for item in rest:
+        if "pipeline" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.xdist_group("tiny_run"))
-    copies.sort(key=_longest_first)
-    items[:] = [item for item in items if item not in copies] + copies
+    items[:] = rest + sorted(on_copy, key=_longest_first)
 
 
 def ran(proc: subprocess.CompletedProcess) -> set[str]:

@@ -5,11 +5,16 @@ import sys
 
 import torch
 
-print(f"random init: {float(torch.nn.Linear(64, 512).weight.detach().norm()):.3f}")
-for name in sys.argv[1:]:
-    norms = []
-    for seed in (1, 2, 3):
-        ck = torch.load(f"/tmp/g44/{name}/seed{seed}/stl_sft.pt", map_location="cpu", weights_only=True)
-        sd = ck if "spec_projection.weight" in ck else next(v for v in ck.values() if isinstance(v, dict) and "spec_projection.weight" in v)
-        norms.append(float(sd["spec_projection.weight"].norm()))
-    print(name, " ".join(f"{x:.3f}" for x in norms))
+
+
+def w_p(name: str, seed: int) -> torch.Tensor:
+    ck = torch.load(f"/tmp/g44/{name}/seed{seed}/stl_sft.pt", map_location="cpu", weights_only=True)
+    sd = ck if "spec_projection.weight" in ck else next(v for v in ck.values() if isinstance(v, dict) and "spec_projection.weight" in v)
+    return sd["spec_projection.weight"]
+
+
+weights = {name: [w_p(name, seed) for seed in (1, 2, 3)] for name in sys.argv[1:]}
+out_dim, in_dim = next(iter(weights.values()))[0].shape
+print(f"random init: {float(torch.nn.Linear(in_dim, out_dim).weight.detach().norm()):.3f}")
+for name, ws in weights.items():
+    print(name, " ".join(f"{float(w.norm()):.3f}" for w in ws))
