@@ -1,0 +1,3 @@
+crate:
+  branches:
+    per_trajectory: 2

@@ -1,0 +1,14 @@
+crate:
+  branches:
+    per_trajectory: 2
+curate:
+  prefer_sibling_splits: true
+policy:
+  lora_prefix_rank: 16
+  lora_expert_rank: 32
+train:
+  common:
+    spec_projection_init: zero
+  objectives:
+    flow_matching:
+      decided_weight: 8

@@ -1,0 +1,7 @@
+crate:
+  branches:
+    per_trajectory: 2
+    time_scale: [0.5, 2.0]
+    sigma: 0.5
+curate:
+  prefer_sibling_splits: true
