@@ -1,0 +1,2 @@
+policy:
+  spec_monitor: true

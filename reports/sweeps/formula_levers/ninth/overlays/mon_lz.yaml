@@ -1,0 +1,7 @@
+policy:
+  spec_monitor: true
+  lora_prefix_rank: 16
+  lora_expert_rank: 32
+train:
+  common:
+    spec_projection_init: zero
