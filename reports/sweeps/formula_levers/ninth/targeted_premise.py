@@ -2,7 +2,8 @@
 corridor boxes are tightened by one predicate of a training formula G_[a,b](π) or F_[a,b](π) that the parent
 violates (π on one axis: its bound on every segment overlapping [a, b] for G, on the segment overlapping it most
 for F); report how often the branch is feasible, how often it then satisfies φ, and how fast it leaves its parent.
-Runs on the eighth patch's worktree (/tmp/s45), the first N tasks, one worker."""
+Runs on the eighth patch's worktree (/tmp/s45), the first N tasks, one worker; `tgt_crate.py` writes the same
+branches as crate and monitor tables."""
 import re, sys
 from collections import Counter
 import numpy as np
@@ -25,7 +26,7 @@ rx = re.compile(r"^(always|eventually)\[(\d+):(\d+)\]\(([xyz]) ([<>]=) ([-0-9.]+
 simple = [(t, rx.match(t).groups()) for t in bank[bank.split == "train"].text if rx.match(t)]
 AX = {"x": 0, "y": 1, "z": 2}
 TRIES = int(sys.argv[2]) if len(sys.argv) > 2 else 20
-counts, seps, rows = Counter(), [], []
+counts, rows = Counter(), []  # status of every branch draw; (ρ, separation at 1-4 s, operator) of each planned
 
 def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
     parent, rng = problem.parent, np.random.default_rng(seed)
@@ -74,18 +75,24 @@ def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
 
 def recorded(*a, **k):
     out = targeted(*a, **k); counts['status_' + out[1]] += 1; return out
-P.plan_branch = recorded
-scenes = read_scenes(A / "scenes/envs.parquet", A / "scenes/tasks.parquet")
-insts = [instance_for(scenes.warehouses[t.env_id], t) for t in list(scenes.tasks.values())[:N]]
-trajs, per = generate(insts, P.CrateConfig.from_params(params.crate, params.rate_hz), params.seed, runner="threads", workers=1)
-tot = Counter()
-for c in per: tot.update(c) if isinstance(c, dict) else None
-print("tasks", N, "trajectories", len(trajs), "branches planned", len(rows), dict(counts))
-print("counts", dict(tot), type(per))
-if rows:
-    r = np.array([x[0] for x in rows]); d = np.array([x[1] for x in rows])
-    print(f"branch satisfies φ (ρ >= 0.05): {100*(r >= 0.05).mean():.1f} %, ρ >= 0: {100*(r >= 0).mean():.1f} % of {len(r)}")
-    for kind in ("always", "eventually"):
-        m = np.array([x[2] == kind for x in rows])
-        if m.any(): print(f"  {kind}: {m.sum()} branches, satisfy {100*(r[m] >= 0.05).mean():.1f} %")
-    print("separation from parent, median at 1/2/3/4 s:", np.round(np.median(d, axis=0), 2), "q90", np.round(np.quantile(d, 0.9, axis=0), 2))
+
+
+def planned(n):
+    """Every CRATE trajectory of the first ``n`` tasks, with targeted branches in place of the random ones."""
+    P.plan_branch = recorded
+    scenes = read_scenes(A / "scenes/envs.parquet", A / "scenes/tasks.parquet")
+    insts = [instance_for(scenes.warehouses[t.env_id], t) for t in list(scenes.tasks.values())[:n]]
+    trajs, _ = generate(insts, P.CrateConfig.from_params(params.crate, params.rate_hz), params.seed, runner="threads", workers=1)
+    return trajs
+
+
+if __name__ == "__main__":
+    trajs = planned(N)
+    print("tasks", N, "trajectories", len(trajs), "branches planned", len(rows), dict(counts))
+    if rows:
+        r = np.array([x[0] for x in rows]); d = np.array([x[1] for x in rows])
+        print(f"branch satisfies φ (ρ >= 0.05): {100*(r >= 0.05).mean():.1f} %, ρ >= 0: {100*(r >= 0).mean():.1f} % of {len(r)}")
+        for kind in ("always", "eventually"):
+            m = np.array([x[2] == kind for x in rows])
+            if m.any(): print(f"  {kind}: {m.sum()} branches, satisfy {100*(r[m] >= 0.05).mean():.1f} %")
+        print("separation from parent, median at 1/2/3/4 s:", np.round(np.median(d, axis=0), 2), "q90", np.round(np.quantile(d, 0.9, axis=0), 2))

@@ -1,91 +1,16 @@
-"""Premise of φ-targeted branches (issue 32's next lever): from a parent's rendered step, plan a branch whose
-corridor boxes are tightened by one predicate of a training formula G_[a,b](π) or F_[a,b](π) that the parent
-violates (π on one axis: its bound on every segment overlapping [a, b] for G, on the segment overlapping it most
-for F); report how often the branch is feasible, how often it then satisfies φ, and how fast it leaves its parent.
-Runs on the eighth patch's worktree (/tmp/s45), the first N tasks, one worker."""
-import re, sys
-from collections import Counter
-import numpy as np
-from lvla import config
-from lvla.crate import plan as P
-from lvla.crate import branch as B
-from lvla.crate.bezier import evaluate
-from lvla.crate.generate import generate, instance_for
-from lvla.crate.qp import CorridorQP
-from lvla.crate.timing import allocate
-from lvla.scenes.tables import read_scenes
-from lvla.sim.episode import held
-from lvla.stl.robustness import robustness
-import pyarrow.parquet as pq
+"""python tgt_crate.py N TRIES OUT: targeted_premise.py's φ-targeted branches (every task: N >= 60) written as the
+crate and monitor stages' tables into OUT/crate and OUT/monitor, for curate, render and the STL-SFT screens."""
+import sys
 from pathlib import Path
-A = Path("/tmp/s45/artifacts"); N = int(sys.argv[1]) if len(sys.argv) > 1 else 6
-params = config.load("/tmp/params.s45.orig.yaml", "/work/main/reports/sweeps/formula_levers/eighth/overlays/br2.yaml")
-bank = pq.read_table(A / "formulas/bank.parquet").to_pandas()
-rx = re.compile(r"^(always|eventually)\[(\d+):(\d+)\]\(([xyz]) ([<>]=) ([-0-9.]+)\)$")
-simple = [(t, rx.match(t).groups()) for t in bank[bank.split == "train"].text if rx.match(t)]
-AX = {"x": 0, "y": 1, "z": 2}
-TRIES = int(sys.argv[2]) if len(sys.argv) > 2 else 20
-counts, seps, rows = Counter(), [], []
-
-def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
-    parent, rng = problem.parent, np.random.default_rng(seed)
-    steps = B.branch_steps(parent, spec.every)
-    if len(steps) == 0: return None, "none"
-    k = int(rng.choice(steps)); t_b = parent.time[k]
-    ep = held(parent.position, 301)
-    rho = robustness([t for t, _ in simple], ep[None])[0]
-    cand = [i for i, (t, g) in enumerate(simple) if rho[i] <= -0.05 and int(g[1]) / rate_hz >= t_b + 1.0]
-    if not cand: counts["no_formula"] += 1; return None, "none"
-    q, u, head, rest, ends = B._remaining(problem, t_b)
-    scale = rng.uniform(*spec.time_scale)
-    try: durations = allocate(rest, ends, rest.sum() * scale, rate_hz, t_max - t_b)
-    except ValueError: return None, "timing"
-    reach = {end: problem.inner[len(problem.inner) - len(ends) + i] for i, end in enumerate(ends)}
-    sig_ = sigma if spec.sigma is None else spec.sigma
-    noise = rng.standard_normal((len(problem.boxes) - q, 3))
-    jerk = evaluate(parent.control_points, parent.durations, np.array([t_b]), order=3)[0]
-    motion = np.stack([parent.velocity[k], parent.acceleration[k], jerk])
-    s0 = t_b + np.concatenate([[0.0], np.cumsum(durations)[:-1]]); s1 = t_b + np.cumsum(durations)
-    last = "none"
-    for i in rng.permutation(cand)[:TRIES]:
-        text, (op_t, a, b, sig, op, c) = simple[int(i)]
-        boxes = problem.boxes[q:].copy()
-        lo_w, hi_w = int(a) / rate_hz, int(b) / rate_hz
-        overlap = np.minimum(s1, hi_w) - np.maximum(s0, lo_w)
-        segs = np.flatnonzero(overlap > 0) if op_t == "always" else ([int(np.argmax(overlap))] if overlap.max() > 0 else [])
-        if len(segs) == 0: last = "window_past_end"; continue
-        ax, cc = AX[sig], float(c)
-        for sg in segs:
-            if op == "<=": boxes[sg, 1, ax] = min(boxes[sg, 1, ax], cc - 0.05)
-            else: boxes[sg, 0, ax] = max(boxes[sg, 0, ax], cc + 0.05)
-        if (boxes[:, 0] > boxes[:, 1]).any(): last = "box_empty"; continue
-        att = np.clip(boxes.mean(axis=1) + sig_ * (boxes[:, 1] - boxes[:, 0]) / 2 * noise, boxes[:, 0], boxes[:, 1])
-        try: ctrl, status = CorridorQP(boxes, reach, durations, qp, moving_start=True).solve(parent.position[k], att, motion)
-        except ValueError: last = "target_misses_box"; continue
-        if ctrl is None: last = status; continue
-        break
-    else:
-        return None, last
-    br = B._spliced(parent, k, q, u, head, ctrl, durations, ends, rate_hz, seed, branch)
-    r = float(robustness([text], held(br.position, 301)[None])[0, 0])
-    d = [float(np.linalg.norm(held(br.position, 301)[k + 10 * j] - ep[k + 10 * j])) for j in (1, 2, 3, 4)]
-    rows.append((r, d, op_t))
-    return br, "solved"
-
-def recorded(*a, **k):
-    out = targeted(*a, **k); counts['status_' + out[1]] += 1; return out
-P.plan_branch = recorded
-
 from lvla.artifacts import read_table, write_parquet
 from lvla.crate.tables import TRAJECTORIES_SCHEMA, column_arrays, trajectories_table
 from lvla.monitor.check import robustness_matrix
 from lvla.monitor.episodes import episode_signals
 from lvla.monitor.tables import ROBUSTNESS_SCHEMA, robustness_table
 from lvla.stl.tables import BANK_SCHEMA
+from targeted_premise import A, N, counts, params, planned, rows
 out = Path(sys.argv[3])
-scenes = read_scenes(A / "scenes/envs.parquet", A / "scenes/tasks.parquet")
-insts = [instance_for(scenes.warehouses[t.env_id], t) for t in scenes.tasks.values()]
-trajs, per = generate(insts, P.CrateConfig.from_params(params.crate, params.rate_hz), params.seed, runner="threads", workers=1)
+trajs = planned(N)
 (out / "crate").mkdir(parents=True, exist_ok=True); (out / "monitor").mkdir(exist_ok=True)
 table = trajectories_table(trajs)
 write_parquet(table, out / "crate/trajectories.parquet", TRAJECTORIES_SCHEMA)
