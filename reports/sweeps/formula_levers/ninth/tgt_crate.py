@@ -1,5 +1,8 @@
 """python tgt_crate.py N TRIES OUT: targeted_premise.py's φ-targeted branches (every task: N >= 60) written as the
-crate and monitor stages' tables into OUT/crate and OUT/monitor, for curate, render and the STL-SFT screens."""
+crate and monitor stages' tables into OUT/crate and OUT/monitor, for curate, render and the STL-SFT screens.
+PLANNER=targeted_any (with ../tenth on PYTHONPATH): the tenth sitting's planner for every template instead."""
+import importlib
+import os
 import sys
 from pathlib import Path
 from lvla.artifacts import read_table, write_parquet
@@ -8,7 +11,8 @@ from lvla.monitor.check import robustness_matrix
 from lvla.monitor.episodes import episode_signals
 from lvla.monitor.tables import ROBUSTNESS_SCHEMA, robustness_table
 from lvla.stl.tables import BANK_SCHEMA
-from targeted_premise import A, N, counts, params, planned, rows
+planner = importlib.import_module(os.environ.get("PLANNER", "targeted_premise"))
+A, N, counts, params, planned, rows = (getattr(planner, k) for k in ("A", "N", "counts", "params", "planned", "rows"))
 out = Path(sys.argv[3])
 trajs = planned(N)
 (out / "crate").mkdir(parents=True, exist_ok=True); (out / "monitor").mkdir(exist_ok=True)

@@ -1,0 +1,3 @@
+train:
+  methods:
+    stl_sft: {steps: 2000}
