@@ -19,6 +19,7 @@ from lvla.sim.episode import held
 from lvla.stl.robustness import robustness
 import pyarrow.parquet as pq
 from pathlib import Path
+from types import SimpleNamespace
 A = Path("/tmp/s45/artifacts"); N = int(sys.argv[1]) if len(sys.argv) > 1 else 6
 params = config.load("/tmp/params.s45.orig.yaml", "/work/main/reports/sweeps/formula_levers/eighth/overlays/br2.yaml")
 bank = pq.read_table(A / "formulas/bank.parquet").to_pandas()
@@ -27,6 +28,39 @@ simple = [(t, rx.match(t).groups()) for t in bank[bank.split == "train"].text if
 AX = {"x": 0, "y": 1, "z": 2}
 TRIES = int(sys.argv[2]) if len(sys.argv) > 2 else 20
 counts, rows = Counter(), []  # status of every branch draw; (ρ, separation at 1-4 s, operator) of each planned
+
+def corridor(problem, spec, sigma, rate_hz, t_max, rng, k):
+    """What a branch from step k plans through (the remaining boxes, timing, attractor noise, the start's motion,
+    segment times), drawn from ``rng`` in the order the ninth sitting's runs drew them; None if the timing fails.
+    Shared with the tenth sitting's `targeted_any.py`."""
+    parent = problem.parent; t_b = parent.time[k]
+    q, u, head, rest, ends = B._remaining(problem, t_b)
+    scale = rng.uniform(*spec.time_scale)
+    try: durations = allocate(rest, ends, rest.sum() * scale, rate_hz, t_max - t_b)
+    except ValueError: return None
+    jerk = evaluate(parent.control_points, parent.durations, np.array([t_b]), order=3)[0]
+    return SimpleNamespace(
+        q=q, u=u, head=head, ends=ends, durations=durations,
+        reach={end: problem.inner[len(problem.inner) - len(ends) + i] for i, end in enumerate(ends)},
+        sigma=sigma if spec.sigma is None else spec.sigma,
+        noise=rng.standard_normal((len(problem.boxes) - q, 3)),
+        motion=np.stack([parent.velocity[k], parent.acceleration[k], jerk]),
+        s0=t_b + np.concatenate([[0.0], np.cumsum(durations)[:-1]]), s1=t_b + np.cumsum(durations))
+
+
+def solve(cor, boxes, qp, parent, k):
+    """The moving-start QP through the tightened ``boxes`` (attractors drawn inside them): (ctrl, status)."""
+    att = np.clip(boxes.mean(axis=1) + cor.sigma * (boxes[:, 1] - boxes[:, 0]) / 2 * cor.noise, boxes[:, 0], boxes[:, 1])
+    return CorridorQP(boxes, cor.reach, cor.durations, qp, moving_start=True).solve(parent.position[k], att, cor.motion)
+
+
+def spliced(cor, ctrl, parent, k, formula, ep, rate_hz, seed, branch):
+    """The branch, its ρ of ``formula`` and its distance from the parent 1-4 s after the branch point."""
+    br = B._spliced(parent, k, cor.q, cor.u, cor.head, ctrl, cor.durations, cor.ends, rate_hz, seed, branch)
+    flown = held(br.position, 301)
+    r = float(robustness([formula], flown[None])[0, 0])
+    return br, r, [float(np.linalg.norm(flown[k + 10 * j] - ep[k + 10 * j])) for j in (1, 2, 3, 4)]
+
 
 def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
     parent, rng = problem.parent, np.random.default_rng(seed)
@@ -37,16 +71,9 @@ def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
     rho = robustness([t for t, _ in simple], ep[None])[0]
     cand = [i for i, (t, g) in enumerate(simple) if rho[i] <= -0.05 and int(g[1]) / rate_hz >= t_b + 1.0]
     if not cand: counts["no_formula"] += 1; return None, "none"
-    q, u, head, rest, ends = B._remaining(problem, t_b)
-    scale = rng.uniform(*spec.time_scale)
-    try: durations = allocate(rest, ends, rest.sum() * scale, rate_hz, t_max - t_b)
-    except ValueError: return None, "timing"
-    reach = {end: problem.inner[len(problem.inner) - len(ends) + i] for i, end in enumerate(ends)}
-    sig_ = sigma if spec.sigma is None else spec.sigma
-    noise = rng.standard_normal((len(problem.boxes) - q, 3))
-    jerk = evaluate(parent.control_points, parent.durations, np.array([t_b]), order=3)[0]
-    motion = np.stack([parent.velocity[k], parent.acceleration[k], jerk])
-    s0 = t_b + np.concatenate([[0.0], np.cumsum(durations)[:-1]]); s1 = t_b + np.cumsum(durations)
+    cor = corridor(problem, spec, sigma, rate_hz, t_max, rng, k)
+    if cor is None: return None, "timing"
+    q, s0, s1 = cor.q, cor.s0, cor.s1
     last = "none"
     for i in rng.permutation(cand)[:TRIES]:
         text, (op_t, a, b, sig, op, c) = simple[int(i)]
@@ -60,16 +87,13 @@ def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
             if op == "<=": boxes[sg, 1, ax] = min(boxes[sg, 1, ax], cc - 0.05)
             else: boxes[sg, 0, ax] = max(boxes[sg, 0, ax], cc + 0.05)
         if (boxes[:, 0] > boxes[:, 1]).any(): last = "box_empty"; continue
-        att = np.clip(boxes.mean(axis=1) + sig_ * (boxes[:, 1] - boxes[:, 0]) / 2 * noise, boxes[:, 0], boxes[:, 1])
-        try: ctrl, status = CorridorQP(boxes, reach, durations, qp, moving_start=True).solve(parent.position[k], att, motion)
+        try: ctrl, status = solve(cor, boxes, qp, parent, k)
         except ValueError: last = "target_misses_box"; continue
         if ctrl is None: last = status; continue
         break
     else:
         return None, last
-    br = B._spliced(parent, k, q, u, head, ctrl, durations, ends, rate_hz, seed, branch)
-    r = float(robustness([text], held(br.position, 301)[None])[0, 0])
-    d = [float(np.linalg.norm(held(br.position, 301)[k + 10 * j] - ep[k + 10 * j])) for j in (1, 2, 3, 4)]
+    br, r, d = spliced(cor, ctrl, parent, k, text, ep, rate_hz, seed, branch)
     rows.append((r, d, op_t))
     return br, "solved"
 

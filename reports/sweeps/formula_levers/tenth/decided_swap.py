@@ -11,24 +11,15 @@ from pathlib import Path
 import numpy as np
 import torch
 from sitecustomize import _decided, _original
+from synth_phi import run_demonstrations
 
 from lvla.models.checkpoint import load_policy
 from lvla.models.processor import Processor
-from lvla.train.data import read_demonstrations
 from lvla.train.objectives import _batch
 
 torch.set_num_threads(2)
 a = Path("artifacts")
-demos = read_demonstrations(
-    a / "crate/trajectories.parquet",
-    a / "scenes/envs.parquet",
-    a / "scenes/tasks.parquet",
-    a / "formulas/bank.parquet",
-    a / "render",
-    32,
-    40,
-    301,
-)
+demos = run_demonstrations(a)
 samples = _original(a / "curate/demos.parquet", demos)
 decided = samples[_decided(samples)]
 rng = np.random.default_rng(0)

@@ -76,7 +76,8 @@ def shift(kind: str, c: dict[str, int], formulas, steps, traj) -> np.ndarray:
     return out
 
 
-def patch(kind: str, c: dict[str, int]):
+def patch(kind: str, c: dict[str, int]) -> None:
+    """Every batch built by `lvla.train.objectives` from here on carries the synthetic labels."""
     original = objectives._batch
 
     def synthetic(processor, demos, traj, steps, formulas, device, *args, **kwargs):
@@ -88,7 +89,22 @@ def patch(kind: str, c: dict[str, int]):
         return batch
 
     objectives._batch = synthetic
-    return original
+
+
+def run_demonstrations(a: Path):
+    """The run's demonstrations (its render resolution, chunk and episode length), as the train stage reads them."""
+    from lvla.train.data import read_demonstrations
+
+    return read_demonstrations(
+        a / "crate/trajectories.parquet",
+        a / "scenes/envs.parquet",
+        a / "scenes/tasks.parquet",
+        a / "formulas/bank.parquet",
+        a / "render",
+        32,
+        K,
+        301,
+    )
 
 
 def train(kind: str, argv: list[str]) -> None:
@@ -101,28 +117,18 @@ def train(kind: str, argv: list[str]) -> None:
 def probe(kind: str, checkpoints: list[str]) -> None:
     from lvla.models.checkpoint import load_policy
     from lvla.models.processor import Processor
-    from lvla.train.data import read_d_plus, read_demonstrations
+    from lvla.train.data import read_d_plus
 
     torch.set_num_threads(2)
     c = classes(kind)
     a = Path("artifacts")
-    demos = read_demonstrations(
-        a / "crate/trajectories.parquet",
-        a / "scenes/envs.parquet",
-        a / "scenes/tasks.parquet",
-        a / "formulas/bank.parquet",
-        a / "render",
-        32,
-        K,
-        301,
-    )
+    demos = run_demonstrations(a)
     samples = read_d_plus(a / "curate/demos.parquet", demos)
     rng = np.random.default_rng(0)
     samples = samples[in_subset(kind, samples[:, 0])]
     pick = samples[rng.choice(len(samples), 480, replace=False)]
     by_class = {s: [f for f, t in demos.formulas.items() if c[t] == s] for s in (-1, 1)}
-    batch_of = patch(kind, c)  # the synthetic labels, and the original for nothing else
-    del batch_of
+    patch(kind, c)
     for ck in checkpoints:
         policy, norm, _ = load_policy(ck, "x")
         policy.eval()

@@ -12,7 +12,8 @@ segment overlapping it (the last segment's for the hover after the flight ends, 
 point), and the moving-start QP of the eighth patch solves the tightened corridor; the convex hull then certifies
 π over each constrained segment. Every planned branch is checked with the exact monitor.
 
-PYTHONPATH=/tmp/s45/src python targeted_any.py N TRIES   (the eighth patch's worktree and artifacts; N tasks)
+PYTHONPATH=/tmp/s45/src python targeted_any.py N TRIES   (the eighth patch's worktree and artifacts; N tasks;
+the corridor, QP and splice are the ninth sitting's `targeted_premise.py`'s)
 """
 
 import sys
@@ -25,15 +26,15 @@ import pyarrow.parquet as pq
 from lvla import config
 from lvla.crate import branch as B
 from lvla.crate import plan as P
-from lvla.crate.bezier import evaluate
 from lvla.crate.generate import generate, instance_for
-from lvla.crate.qp import CorridorQP
-from lvla.crate.timing import allocate
 from lvla.scenes.tables import read_scenes
 from lvla.sim.episode import held
 from lvla.stl.parser import parse
 from lvla.stl.robustness import robustness
 from lvla.stl.syntax import Always, And, Eventually, Or, Predicate
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "ninth"))
+from targeted_premise import corridor, solve, spliced  # noqa: E402  (the ninth planner's corridor, QP and splice)
 
 A = Path("/tmp/s45/artifacts")
 N = int(sys.argv[1]) if len(sys.argv) > 1 else 6
@@ -94,43 +95,27 @@ def targeted(problem, spec, qp, sigma, rate_hz, t_max, seed, branch):
     if len(steps) == 0:
         return None, "none"
     k = int(rng.choice(steps))
-    t_b = parent.time[k]
     ep = held(parent.position, STEPS)
     rho = robustness(TREES, ep[None])[0]
     cand = np.flatnonzero(rho <= -MARGIN)
-    q, u, head, rest, ends = B._remaining(problem, t_b)
-    scale = rng.uniform(*spec.time_scale)
-    try:
-        durations = allocate(rest, ends, rest.sum() * scale, rate_hz, t_max - t_b)
-    except ValueError:
+    cor = corridor(problem, spec, sigma, rate_hz, t_max, rng, k)
+    if cor is None:
         return None, "timing"
-    reach = {end: problem.inner[len(problem.inner) - len(ends) + i] for i, end in enumerate(ends)}
-    sig_ = sigma if spec.sigma is None else spec.sigma
-    noise = rng.standard_normal((len(problem.boxes) - q, 3))
-    jerk = evaluate(parent.control_points, parent.durations, np.array([t_b]), order=3)[0]
-    motion = np.stack([parent.velocity[k], parent.acceleration[k], jerk])
-    s0 = t_b + np.concatenate([[0.0], np.cumsum(durations)[:-1]])
-    s1 = t_b + np.cumsum(durations)
     last, tries = "no_formula", 0
     for i in rng.permutation(cand):
         alts = alternatives(TREES[int(i)])
         for j in rng.permutation(len(alts)):
-            boxes, last = tightened(problem.boxes[q:], alts[j], k, s0, s1, rate_hz, ep)
+            boxes, last = tightened(problem.boxes[cor.q :], alts[j], k, cor.s0, cor.s1, rate_hz, ep)
             if boxes is None:
                 continue
             tries += 1
-            att = np.clip(boxes.mean(axis=1) + sig_ * (boxes[:, 1] - boxes[:, 0]) / 2 * noise, boxes[:, 0], boxes[:, 1])
             try:
-                ctrl, last = CorridorQP(boxes, reach, durations, qp, moving_start=True).solve(
-                    parent.position[k], att, motion
-                )
+                ctrl, last = solve(cor, boxes, qp, parent, k)
             except ValueError:
                 last = "target_misses_box"
                 continue
             if ctrl is not None:
-                br = B._spliced(parent, k, q, u, head, ctrl, durations, ends, rate_hz, seed, branch)
-                r = float(robustness([TREES[int(i)]], held(br.position, STEPS)[None])[0, 0])
-                d = [float(np.linalg.norm(held(br.position, STEPS)[k + 10 * m] - ep[k + 10 * m])) for m in (1, 2, 3, 4)]
+                br, r, d = spliced(cor, ctrl, parent, k, TREES[int(i)], ep, rate_hz, seed, branch)
                 rows.append((r, d, train.template[int(i)]))
                 return br, "solved"
             if tries >= TRIES:
