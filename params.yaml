@@ -71,6 +71,11 @@ crate:                       # stage `crate`: CRATE certified demonstrations (pa
   max_trajectories_per_task: 20
   shared_starts: null        # ours: the draws of a task fly from this many fixed starts, so rollouts of one start share
                              # their first observation and only φ tells their first chunks apart (null: one start each)
+  inner_min_width: 0.15      # ours: m: the inner target box G̃_k, where an arrival must land, scales the half-widths of
+                             # axes wider than this (the paper: 0.2, which leaves the 0.2 m-thick start pad whole)
+  inner_scale: 0.25          # ours: G̃_k's half-widths on those axes, a fraction of the target's (the paper: 0.5); chosen
+                             # on Seen with the base: NL task 74.5 -> 88.3 % over 384 rollouts
+                             # (reports/sweeps/base_budget.md, "Where the base misses")
   solver:
     box_margin: 0.005        # m: boxes shrunk inside the solver so solutions meet the real bounds exactly
     limit_margin: 0.001      # v_max, a_max scaled by 1 - this inside the solver
@@ -221,9 +226,10 @@ train:                       # stages train@<method> (lvla.train.methods): one D
                                              # 150-minute step at 32 px (9000 were chosen on Seen, e6)
     base:
       {objective: flow_matching, data: demonstrations, init: base_scratch, spec_input: none, spec_location: prefix,
-       encoder: pretrained, steps: 2500, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
+       encoder: pretrained, steps: 5000, smooth_weight: 0.0, init_artifact: artifacts/models/base_scratch.pt,
        encoder_artifact: artifacts/crate/trajectories.parquet, data_artifact: artifacts/crate/trajectories.parquet,
-       optim: {}}   # 2500 steps: the budget (8000 were chosen on Seen, e7: Seen NL task 81.7 % -> 90.0 %)
+       optim: {}}   # 5000 steps, +6.4 min: Seen NL task 88.3 -> 88.8 % over 384 rollouts (74.5 -> 79.7 before the inner
+                    # box; reports/sweeps/base_budget.md, "Where the base misses"; 8000 were chosen on Seen, e7)
     # Stage 1 (every SFT-family method, so that each ablation differs from STL-SFT in one factor only): 400 steps for
     # issue 31's budget (2000 were chosen on Seen for stl_sft: NL task 70.0 % at 600 steps, 80.0 % at 2000;
     # reports/sweeps/stl_sft.md). Stage 2: 200 steps (1000 chosen on Seen).

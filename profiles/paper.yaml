@@ -19,6 +19,8 @@ crate:                       # Appendix CRATE "Dataset": the paper's frozen conf
   a_max: 10.0
   t_max: 30.0
   max_trajectories_per_task: 50
+  inner_min_width: 0.2       # G̃_k: half-widths halved on axes wider than 0.2 m (ours in the default: 0.15, quartered)
+  inner_scale: 0.5
 curate:
   entries:                   # Section "Evaluation procedure": 60 / 99 / 56 entries, 10 initial states each
     seen: 60

@@ -180,6 +180,8 @@ class CrateParams(ParamsSection):
     dirichlet_kappa: float | None = Field(gt=0)  # κ of w ~ Dir(κ ℓ̄); null: w_q = ℓ_q
     max_trajectories_per_task: int = Field(ge=1)
     shared_starts: int | None = Field(ge=1)  # ours: fixed starts per instance that its draws share (null: each its own)
+    inner_min_width: float = Field(gt=0)  # m: G̃_k scales the half-widths of axes wider than this (paper: 0.2)
+    inner_scale: float = Field(gt=0, le=1)  # G̃_k's half-widths there, a fraction of G_k's (paper: 0.5)
     solver: CrateSolverParams
 
     @model_validator(mode="after")

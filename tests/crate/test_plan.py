@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from lvla.crate.admissible import check
 from lvla.crate.corridor import build_corridor
 from lvla.crate.geometry import inflate, segments_hit_boxes
-from lvla.crate.plan import plan_instance
+from lvla.crate.plan import inner_box, plan_instance
 from lvla.crate.roadmap import alternative_routes, build_roadmap
 from lvla.crate.tables import trajectories_from_table, trajectories_table
 from tests.crate.checker import problems, samples_match
@@ -54,6 +54,26 @@ def test_routes_visit_targets_in_order_and_avoid_inflated_obstacles():
         assert not segments_hit_boxes(route.points[:-1], route.points[1:], inflate(instance.obstacles, 0.32)).any()
         corridor = build_corridor(route, instance.start, instance.workspace, instance.obstacles, 0.27, 0.25, 4.0)
         assert corridor.leg_ends[-1] == len(corridor.boxes) - 1
+
+
+def test_inner_box_scales_only_axes_wider_than_the_minimum_width():
+    pad = np.array([[1.0, 2.0, 0.3], [1.4, 2.4, 0.5]])  # 0.4 x 0.4 x 0.2 m, the start pad's shape
+    # the paper's rule: halved above 0.2 m, so the 0.2 m-thick axis stays whole
+    np.testing.assert_allclose(inner_box(pad), [[1.1, 2.1, 0.3], [1.3, 2.3, 0.5]])
+    np.testing.assert_allclose(inner_box(pad, 0.15), [[1.1, 2.1, 0.35], [1.3, 2.3, 0.45]])
+    np.testing.assert_allclose(inner_box(pad, 0.15, 0.25), [[1.15, 2.15, 0.375], [1.25, 2.25, 0.425]])
+
+
+def test_arrivals_lie_in_the_configured_inner_box():
+    instance = two_walls()
+    spec = replace(SMALL, inner_min_width=0.1, inner_scale=0.25)
+    trajectories, _ = plan_instance(instance, spec, seed=5)
+    assert trajectories
+    for traj in trajectories:
+        steps = np.round(traj.target_times * spec.rate_hz).astype(int)
+        for target, position in zip(instance.targets, traj.position[steps], strict=True):
+            inner = inner_box(target, 0.1, 0.25)
+            assert (position >= inner[0] - 1e-9).all() and (position <= inner[1] + 1e-9).all()
 
 
 def test_walled_in_target_gives_no_trajectory_and_says_why():

@@ -49,6 +49,8 @@ class CrateConfig:
     max_trajectories: int
     qp: QPConfig
     shared_starts: int | None = None  # ours: draws start from this many fixed s_0 per instance (None: each its own)
+    inner_min_width: float = 0.2  # m: G̃_k scales the half-widths of axes wider than this (the paper: 0.2)
+    inner_scale: float = 0.5  # G̃_k's half-widths on those axes, as a fraction of G_k's (the paper: 0.5)
 
     @classmethod
     def from_params(cls, crate: Any, rate_hz: float) -> CrateConfig:
@@ -63,10 +65,16 @@ class CrateConfig:
         )
 
 
-def inner_box(target: np.ndarray) -> np.ndarray:
-    """G̃_k: concentric, half-widths halved on axes wider than 0.2 m (arrivals are visits, not grazes)."""
+def inner_box(target: np.ndarray, min_width: float = 0.2, scale: float = 0.5) -> np.ndarray:
+    """G̃_k: concentric, half-widths times ``scale`` on axes wider than ``min_width`` (arrivals are visits, not
+    grazes; the paper: halved above 0.2 m).
+
+    Minimum snap puts an arrival on G̃_k's face nearest the route, so G̃_k sets how deep the demonstrations enter
+    G_k. The paper's rule leaves an axis exactly 0.2 m wide whole: on the 0.2 m-thick start pad the arrival lands
+    box_margin inside its face, and a policy 1 cm off misses it (``crate.inner_min_width``, ``crate.inner_scale``:
+    ours)."""
     centre, half = target.mean(axis=0), (target[1] - target[0]) / 2
-    half = np.where(2 * half > 0.2, half / 2, half)
+    half = np.where(2 * half > min_width, half * scale, half)
     return np.stack([centre - half, centre + half])
 
 
@@ -120,7 +128,7 @@ def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[lis
     """Up to ``spec.max_trajectories`` admissible trajectories and the per-step counts."""
     counts: Counter = Counter(routes_found=0, corridors_discarded=0, qp_draws=0, qp_infeasible=0, qp_inaccurate=0)
     corridors = _corridors(instance, spec, counts)
-    inner = np.stack([inner_box(t) for t in instance.targets])
+    inner = np.stack([inner_box(t, spec.inner_min_width, spec.inner_scale) for t in instance.targets])
     kept: list[Trajectory] = []
     key = (seed, "crate", instance.env_id, instance.task_id)
     shared = _shared_starts(instance, spec.shared_starts, key)
