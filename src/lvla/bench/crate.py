@@ -40,7 +40,7 @@ def _groups(instances: Sequence[Instance], spec: CrateConfig, draws: int, rng: n
     """Per corridor: its QP inputs at one timing and ``draws`` (start, attractors) draws."""
     groups = []
     for instance in instances:
-        inner = np.stack([inner_box(t) for t in instance.targets])
+        inner = np.stack([inner_box(t, spec.inner_min_width, spec.inner_scale) for t in instance.targets])
         for corridor in _corridors(instance, spec, Counter()):
             durations = allocate(
                 corridor.lengths, corridor.leg_ends, rng.uniform(*spec.duration_range), spec.rate_hz, spec.t_max
