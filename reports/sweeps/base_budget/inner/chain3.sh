@@ -1,13 +1,4 @@
 #!/bin/bash
-# after p2s5000: pad-fix crate + render in /tmp/s49q, phase-2 from the run's base_scratch on the new D, eval on seen96
-set -x
+# after chain2: the pad and inner_scale 0.25 (/tmp/s49q: crate.inner_min_width 0.15, inner_scale 0.25)
 while pgrep -f "chain2.sh" > /dev/null; do sleep 20; done
-source /tmp/screens/env.sh
-cd /tmp/s49q; export PYTHONPATH=/tmp/s49q/src PREFECT_HOME=/tmp/s49/.prefect
-mkdir -p /tmp/g49/scale25
-(time python pipeline/crate.py --envs artifacts/scenes/envs.parquet --tasks artifacts/scenes/tasks.parquet --trajectories artifacts/crate/trajectories.parquet --summary artifacts/crate/summary.json) > /tmp/g49/scale25/crate.log 2>&1
-(time python pipeline/render.py --trajectories artifacts/crate/trajectories.parquet --mjcf artifacts/scenes/mjcf --frames artifacts/render) > /tmp/g49/scale25/render.log 2>&1
-OUT=/tmp/g49/scale25
-python pipeline/train.py base --frames artifacts/render --trajectories artifacts/crate/trajectories.parquet --envs artifacts/scenes/envs.parquet --tasks artifacts/scenes/tasks.parquet --bank artifacts/formulas/bank.parquet --data artifacts/crate/trajectories.parquet --init artifacts/models/base_scratch.pt --stl-encoder artifacts/crate/trajectories.parquet --encoder artifacts/models/stl_encoder.pt --checkpoint artifacts/models/base.pt --snapshots $OUT/snap --metrics $OUT/train.json --history $OUT/train.csv --state $OUT/state.pt > $OUT/train.log 2>&1
-cp artifacts/models/base.pt $OUT/base.pt
-WORK=/tmp/s49q /tmp/g49/ev.sh $OUT/base.pt $OUT/final
+"$(dirname "$0")"/newdata.sh /tmp/s49q /tmp/g49/scale25
