@@ -117,3 +117,14 @@ def test_shared_starts_give_every_draw_one_of_n_starts_and_keep_the_draws_and_th
     start_of = {t.draw % 2: tuple(t.position[0]) for t in shared}
     assert all(tuple(t.position[0]) == start_of[t.draw % 2] for t in shared)
     assert [(t.route, t.timing, t.draw, t.seed) for t in shared] == [(t.route, t.timing, t.draw, t.seed) for t in alone]
+
+
+def test_inner_boxes_are_each_targets_inner_box_under_the_spec():
+    from lvla.crate.plan import inner_boxes
+
+    instance = two_walls()
+    spec = replace(SMALL, inner_min_width=0.15, inner_scale=0.25)
+    boxes = inner_boxes(instance, spec)
+    assert boxes.shape == (len(instance.targets), 2, 3)
+    for box, target in zip(boxes, instance.targets, strict=True):
+        np.testing.assert_array_equal(box, inner_box(target, 0.15, 0.25))

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from lvla.crate.generate import generate
-from lvla.crate.plan import CrateConfig, Instance, _attractors, _corridors, inner_box
+from lvla.crate.plan import CrateConfig, Instance, _attractors, _corridors, inner_boxes
 from lvla.crate.qp import CorridorQP
 from lvla.crate.timing import allocate
 
@@ -40,7 +40,7 @@ def _groups(instances: Sequence[Instance], spec: CrateConfig, draws: int, rng: n
     """Per corridor: its QP inputs at one timing and ``draws`` (start, attractors) draws."""
     groups = []
     for instance in instances:
-        inner = np.stack([inner_box(t, spec.inner_min_width, spec.inner_scale) for t in instance.targets])
+        inner = inner_boxes(instance, spec)
         for corridor in _corridors(instance, spec, Counter()):
             durations = allocate(
                 corridor.lengths, corridor.leg_ends, rng.uniform(*spec.duration_range), spec.rate_hz, spec.t_max

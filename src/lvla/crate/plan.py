@@ -78,6 +78,11 @@ def inner_box(target: np.ndarray, min_width: float = 0.2, scale: float = 0.5) ->
     return np.stack([centre - half, centre + half])
 
 
+def inner_boxes(instance: Instance, spec: CrateConfig) -> np.ndarray:
+    """(targets, 2, 3): every target's G̃_k under the spec's ``inner_min_width`` and ``inner_scale``."""
+    return np.stack([inner_box(t, spec.inner_min_width, spec.inner_scale) for t in instance.targets])
+
+
 def sample(control_points: np.ndarray, durations: np.ndarray, rate_hz: float) -> tuple[np.ndarray, ...]:
     """Time, position, velocity, acceleration at rate_hz from 0 to T (T is on the grid)."""
     steps = int(round(durations.sum() * rate_hz))
@@ -128,7 +133,7 @@ def plan_instance(instance: Instance, spec: CrateConfig, seed: int) -> tuple[lis
     """Up to ``spec.max_trajectories`` admissible trajectories and the per-step counts."""
     counts: Counter = Counter(routes_found=0, corridors_discarded=0, qp_draws=0, qp_infeasible=0, qp_inaccurate=0)
     corridors = _corridors(instance, spec, counts)
-    inner = np.stack([inner_box(t, spec.inner_min_width, spec.inner_scale) for t in instance.targets])
+    inner = inner_boxes(instance, spec)
     kept: list[Trajectory] = []
     key = (seed, "crate", instance.env_id, instance.task_id)
     shared = _shared_starts(instance, spec.shared_starts, key)

@@ -159,14 +159,13 @@ class Policy(nn.Module):
             tokens = tokens + self.scene_mention(batch["scene_mentions"])
         return tokens
 
-    def reads_spec(self, batch: dict[str, Any], blind: bool = False) -> torch.Tensor:
-        """(B,) the rows whose φ the policy reads: none when ``blind``, else all but ``batch["spec_dropped"]``
-        (classifier-free guidance's training rows with φ left out)."""
-        b = batch["text_ids"].shape[0]
+    def reads_spec(self, batch: dict[str, Any], blind: bool = False) -> torch.Tensor | None:
+        """(B,) the rows whose φ the policy reads, or None for every row: none when ``blind``, else all but
+        ``batch["spec_dropped"]`` (classifier-free guidance's training rows with φ left out)."""
         if blind:
-            return torch.zeros(b, dtype=torch.bool, device=batch["text_ids"].device)
+            return torch.zeros(batch["text_ids"].shape[0], dtype=torch.bool, device=batch["text_ids"].device)
         dropped = batch.get("spec_dropped")
-        return torch.ones(b, dtype=torch.bool, device=batch["text_ids"].device) if dropped is None else ~dropped
+        return None if dropped is None else ~dropped
 
     def prefix(
         self, batch: dict[str, Any], spec: torch.Tensor | None, reads: torch.Tensor | None = None
@@ -198,7 +197,7 @@ class Policy(nn.Module):
         masks φ out of every row (its Z_φ tokens or formula text, :meth:`prefix`): the STL-blind conditional
         v(x_t, t | o, l) that classifier-free guidance sets the formula's against (:meth:`sample_actions`)."""
         spec = self.spec_tokens(batch)
-        reads = self.reads_spec(batch, blind) if blind or "spec_dropped" in batch else None
+        reads = self.reads_spec(batch, blind)
         p, mask = self.prefix(batch, spec, reads)
         kv = []
         for layer in self.layers:
@@ -218,7 +217,7 @@ class Policy(nn.Module):
         extra, own_mask = cache["expert_spec"], None
         if extra is not None:
             a = torch.cat([extra, a], dim=1)
-            if cache.get("expert_mask") is not None:  # rows with φ left out: their spec tokens are masked
+            if cache["expert_mask"] is not None:  # rows with φ left out: their spec tokens are masked
                 own_mask = torch.cat([cache["expert_mask"], torch.ones(b, n, dtype=torch.bool, device=a.device)], 1)
         cond = self.time_mlp(sinusoidal(t, self.cfg.expert_width))
         for layer, (k, v) in zip(self.layers, cache["kv"], strict=True):
