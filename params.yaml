@@ -194,6 +194,9 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       shared_gap: null       # ours: m: shared labels also at later window starts where two rollouts are this close (null: τ = 0 only)
       shared_merge: null     # ours: shared labels merge onto their own rollout's path over this many actions (null: never)
       spec_dropout: 0.0      # ours: share of rows trained with φ left out, for classifier-free guidance (eval.guidance)
+      swap_weight: 0.0       # ours: λ_swap: flow matching also asks [m − (ℓ(a | o, φ̃) − ℓ(a | o, φ))]_+ of each D⁺ chunk, φ̃ a formula
+                             # of its group its rollout does not satisfy, so only φ makes the margin (0: off, the paper)
+      swap_margin: 0.02      # ours: m, in flow-matching loss units (the D⁺ flow loss is about 0.1)
     smooth:
       beta: 10.0             # inverse temperature of the smooth robustness ρ̃
     ipo:
@@ -211,6 +214,8 @@ train:                       # stages train@<method> (lvla.train.methods): one D
       flight_weight: 0.0     # ours: weight of flow matching on the satisfying rollouts' whole flights beside IPO (0: the
                              # paper); IPO's β-scaled gradient is ~50x flow matching's, so 1 is invisible and 50 holds
                              # the flight (reports/sweeps/formula_levers.md, "Third sitting")
+      formula_weight: 0.0    # ours: weight of IPO between one context's own chunk a⁺ under φ and under a formula φ̃ that p⁺
+                             # violates (same noise and time), so only φ makes that margin (0: the paper)
       pairs_per_step: 8
       validation_pairs: 0.1  # fraction of P held out for the Δ > 0 check
   methods:                   # *_artifact: the files a method starts from and trains on, its DVC deps (checked against

@@ -17,7 +17,14 @@ from lvla.models.policy import PolicyConfig
 from lvla.models.processor import Processor
 from lvla.seeds import derive_seed
 from lvla.tracking import Tracker
-from lvla.train.data import bc_samples, fit_normalizer, read_d_plus, read_demonstrations, split_pairs
+from lvla.train.data import (
+    bc_samples,
+    fit_normalizer,
+    read_d_plus,
+    read_demonstrations,
+    split_pairs,
+    unsatisfied_in_group,
+)
 from lvla.train.history import write_history
 from lvla.train.loop import LoopConfig, fingerprint, train_loop
 from lvla.train.methods import MethodConfig, build_policy, method_policy_config
@@ -101,7 +108,8 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
             if method.data == "demonstrations"
             else read_d_plus(io.data, demos, objective.shared_starts, objective.shared_weight, objective.shared_gap)
         )
-    step = step_for(method.objective, policy, reference, processor, demos, data, objective, device)
+    swaps = unsatisfied_in_group(io.data) if objective.swap_weight else None
+    step = step_for(method.objective, policy, reference, processor, demos, data, objective, device, swaps)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
     resume = fingerprint(params.model_dump(mode="json"), init, loaded_sources(__file__))
     extra = {"method": asdict(method)}

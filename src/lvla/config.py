@@ -407,6 +407,8 @@ class FlowMatchingParams(ParamsSection):
     # ours, off at 0: the share of rows trained with φ left out, so the policy also learns the STL-blind velocity
     # v_∅ that classifier-free guidance (eval.guidance) sets v_φ against; STL-conditioned policies only
     spec_dropout: float = Field(ge=0, lt=1)
+    swap_weight: float = Field(ge=0)  # ours: λ_swap of the formula-swap margin in flow matching (0: the paper)
+    swap_margin: float = Field(ge=0)  # ours: its margin m in flow-matching loss units
 
 
 class SmoothParams(ParamsSection):
@@ -430,6 +432,7 @@ class IpoParams(ParamsSection):
         gt=0
     )  # ours: m: reversed windows only where the rollouts are this close (None: window_gap)
     flight_weight: float = Field(ge=0)  # ours: flow matching on p⁺'s whole flight beside IPO (0: the paper)
+    formula_weight: float = Field(ge=0)  # ours: IPO of a⁺ under φ over a⁺ under a formula p⁺ violates (0: the paper)
     pairs_per_step: int = Field(ge=1)
     validation_pairs: float = Field(ge=0, lt=1)  # fraction of P held out for the Δ > 0 check
 

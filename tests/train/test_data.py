@@ -125,3 +125,18 @@ def test_shared_windows_label_later_steps_only_where_the_two_rollouts_still_fly_
     expected = [[1, s, 0, 0] for s in steps if apart[s] <= gap] + [[0, s, 1, 1] for s in steps if apart[s] <= gap]
     assert expected == [[1, 10, 0, 0], [0, 10, 1, 1]]  # never τ = 0: that is the shared starts' own
     assert out.tolist() == expected
+
+
+def test_unsatisfied_in_group_are_the_groups_formulas_a_rollout_has_no_d_plus_row_under(tmp_path):
+    import pyarrow as pa
+
+    from lvla.artifacts import write_parquet
+    from lvla.curate.tables import DEMOS_SCHEMA
+    from lvla.train.data import unsatisfied_in_group
+
+    # group 7 holds φ0 (rollout 0), φ1 (rollouts 0, 1), φ2 (rollout 1); group 8 holds φ3 (rollout 2) alone
+    rows = {"traj_id": [0, 0, 1, 1, 2], "formula_id": [0, 1, 1, 2, 3], "group_id": [7, 7, 7, 7, 8]}
+    rows["window_starts"] = [[0]] * 5
+    path = write_parquet(pa.table(rows), tmp_path / "demos.parquet", DEMOS_SCHEMA)
+    out = unsatisfied_in_group(path)
+    assert {t: f.tolist() for t, f in out.items()} == {0: [2], 1: [0]}  # rollout 2 fails no formula of its group

@@ -289,3 +289,110 @@ def test_the_flight_term_adds_flow_matching_on_the_satisfying_rollouts_to_stage_
     assert traj == [1, 1, 3, 3, 5, 5] and labels is None
     assert all(st in demos.flight_steps_of(t) for t, st in zip(traj, steps, strict=True))
     assert formulas == [demos.formulas[f] for f in (0, 0, 0, 0, 1, 1)]
+
+
+SWAP_PAIRS = np.array([[1, 0, 0], [0, 1, 1], [3, 2, 0], [3, 1, 1]])  # 0 violates φ0, 1 violates φ1, 2 violates φ0
+
+
+def test_violated_formulas_are_those_under_which_a_rollout_is_some_pairs_violator():
+    from lvla.train.objectives import swapped_formulas, violated_formulas
+
+    violated = violated_formulas(SWAP_PAIRS)
+    assert {t: f.tolist() for t, f in violated.items()} == {0: [0], 1: [1], 2: [0]}
+    # p⁺ 1 violates φ1, p⁺ 0 violates φ0, p⁺ 3 violates nothing in P
+    assert swapped_formulas(SWAP_PAIRS, violated, torch.Generator().manual_seed(0)) == [1, 0, None, None]
+
+
+def _swap_terms(swapped, weight=1.0):
+    from lvla.train.objectives import formula_swap_loss, pair_rows
+
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy, reference = Policy(cfg), Policy(cfg)
+    reference.load_state_dict(policy.state_dict())
+    processor = Processor(cfg, NORM)
+    s = objective_config(windows=2, pairs_per_step=4, window_gap=None, formula_weight=weight)
+    g = torch.Generator().manual_seed(0)
+    rows = pair_rows(demos, SWAP_PAIRS, s, g)
+    batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, SWAP_PAIRS, s, g, DEVICE, rows)
+    cur_pos, _ = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, 4, 2)
+    with torch.no_grad():
+        ref_pos, _ = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, 4, 2)
+    loss = formula_swap_loss(
+        policy, reference, processor, demos, rows, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, DEVICE
+    )
+    loss.backward()
+    grads = [p.grad for p in policy.parameters() if p.grad is not None]
+    return loss, grads
+
+
+def test_the_formula_swap_term_starts_at_the_huber_of_minus_the_margin():
+    # policy == reference: q under φ and under φ̃ are both 0, Δ = 0, H_1(0 − 1) = ½ per kept pair
+    loss, grads = _swap_terms([1, 0, None, None])
+    assert float(loss) == pytest.approx(0.5)
+    assert max(float(g.abs().max()) for g in grads) > 1e-3
+
+
+def test_only_the_formula_can_make_the_swap_margin():
+    # with φ̃ = φ (each pair's own formula) the two losses are the same number up to rounding (two prefix passes):
+    # the gradient vanishes, where a real φ̃ gives one of order 0.01-0.1
+    loss, grads = _swap_terms([0, 1, 0, 1])
+    assert float(loss) == pytest.approx(0.5)
+    assert max(float(g.abs().max()) for g in grads) < 1e-6
+
+
+def test_without_a_violated_formula_the_swap_term_is_zero():
+    loss, grads = _swap_terms([None, None, None, None])
+    assert float(loss) == 0.0 and all(float(g.abs().sum()) == 0 for g in grads)
+
+
+def test_the_formula_swap_term_comes_on_top_of_stage_2():
+    from lvla.train.objectives import violated_formulas
+
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy, reference = Policy(cfg), Policy(cfg)
+    reference.load_state_dict(policy.state_dict())
+    processor = Processor(cfg, NORM)
+    plain = objective_config(windows=2, pairs_per_step=3)
+    swap = objective_config(windows=2, pairs_per_step=3, formula_weight=0.5)
+    violated = violated_formulas(SWAP_PAIRS)
+    a, logs_a, n_a = ipo_step(
+        policy, reference, processor, demos, SWAP_PAIRS, plain, torch.Generator().manual_seed(4), DEVICE
+    )
+    b, logs_b, n_b = ipo_step(
+        policy, reference, processor, demos, SWAP_PAIRS, swap, torch.Generator().manual_seed(4), DEVICE, violated
+    )
+    assert "formula_swap" not in logs_a and logs_b["ipo"] == logs_a["ipo"] and n_b == n_a * 3 // 2
+    torch.testing.assert_close(b, a + 0.5 * torch.tensor(logs_b["formula_swap"]))
+
+
+def _swap_step(swaps, weight=1.0, margin=0.02):
+    demos, cfg = demonstrations(), config()
+    torch.manual_seed(0)
+    policy = Policy(cfg)
+    s = objective_config(batch_size=6, swap_weight=weight, swap_margin=margin)
+    samples = _sft_samples(demos)
+    loss, logs, n = flow_matching_step(
+        policy, Processor(cfg, NORM), demos, samples, s, torch.Generator().manual_seed(3), DEVICE, swaps
+    )
+    return policy, loss, logs, n
+
+
+def test_the_swap_margin_adds_the_hinge_of_the_margin_to_flow_matching():
+    # at initialisation φ barely moves the loss, so each kept row's hinge is m − (ℓ(φ̃) − ℓ(φ)) ≈ m
+    swaps = {t: np.array([1 - t % 2]) for t in range(6)}  # every rollout fails the other formula
+    _, loss, logs, n = _swap_step(swaps)
+    assert n == 12 and logs["swap_margin"] == pytest.approx(0.02, abs=0.01)
+    assert float(loss) == pytest.approx(logs["flow_matching_loss"] + logs["swap_margin"], rel=1e-5)
+
+
+def test_the_swap_margin_is_zero_without_a_failed_formula_and_flow_matching_unchanged():
+    _, loss, logs, _ = _swap_step({})
+    assert logs["swap_margin"] == 0.0 and float(loss) == pytest.approx(logs["flow_matching_loss"])
+
+
+def test_a_zero_margin_asks_nothing_once_phi_already_separates():
+    swaps = {t: np.array([1 - t % 2]) for t in range(6)}
+    _, _, logs, _ = _swap_step(swaps, margin=0.0)
+    assert logs["swap_margin"] >= 0.0  # a hinge: never negative, and with m = 0 only a reversed φ costs anything

@@ -262,6 +262,25 @@ def read_d_plus(
     return np.concatenate([own, np.tile(shared, (shared_weight, 1))])
 
 
+def unsatisfied_in_group(demos: Path) -> dict[int, np.ndarray]:
+    """Per rollout of D⁺, the formulas of its formula-groups that it does not clearly satisfy (no D⁺ row of its own
+    under them): by rule F each such formula has a violating member, and the rollout is one unless ambiguous."""
+    rows = read_table(demos, DEMOS_SCHEMA, "curate", columns=["traj_id", "formula_id", "group_id"]).to_pylist()
+    in_group: dict[int, set[int]] = {}
+    own: dict[int, set[int]] = {}
+    groups: dict[int, set[int]] = {}
+    for r in rows:
+        in_group.setdefault(r["group_id"], set()).add(r["formula_id"])
+        own.setdefault(r["traj_id"], set()).add(r["formula_id"])
+        groups.setdefault(r["traj_id"], set()).add(r["group_id"])
+    out = {}
+    for t, gs in groups.items():
+        left = set().union(*(in_group[g] for g in gs)) - own[t]
+        if left:
+            out[t] = np.array(sorted(left))
+    return out
+
+
 def split_pairs(pairs: Path, seed: int, held_out: float) -> tuple[np.ndarray, np.ndarray]:
     """(training pairs, held-out pairs) of P as (pos, neg, formula) rows; each pair is held out by its own seeded
     draw (not by position), so the split does not change when other pairs are added or removed."""

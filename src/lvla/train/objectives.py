@@ -19,6 +19,7 @@ from lvla.models.flow import noisy_actions, sample_time, velocity_target
 from lvla.models.policy import Policy
 from lvla.models.processor import Processor
 from lvla.train.data import Demonstrations, pair_windows
+from lvla.train.huber import huber
 from lvla.train.losses import ipo_objective, one_step_actions, smooth_robustness_pairs, spliced_episodes
 from lvla.train.settings import objective_settings, optimisation
 
@@ -48,6 +49,9 @@ class ObjectiveConfig:
     reversed_gap: float | None = None  # ours: m: reversed windows only where ‖p⁺_τ − p⁻_τ‖ ≤ this (None: window_gap)
     flight_weight: float = 0.0  # ours: weight of flow matching on the satisfying rollouts' whole flights in Stage 2
     spec_dropout: float = 0.0  # ours: share of flow-matching rows trained with φ left out (classifier-free guidance)
+    formula_weight: float = 0.0  # ours: weight of the formula-swap IPO term in Stage 2 (:func:`formula_swap_loss`)
+    swap_weight: float = 0.0  # ours: weight of the formula-swap margin in flow matching (:func:`swap_margin_loss`)
+    swap_margin: float = 0.0  # ours: the margin m of that term, in flow-matching loss units
 
     @property
     def windows_per_pair(self) -> int:
@@ -74,6 +78,7 @@ class ObjectiveConfig:
         reversed_windows = ipo.reversed_windows if ipo else 0
         reversed_gap = ipo.reversed_gap if ipo else None
         flight_weight = ipo.flight_weight if ipo else 0.0
+        formula_weight = ipo.formula_weight if ipo else 0.0
         return cls(
             common.batch_size,
             common.state_noise,
@@ -90,6 +95,9 @@ class ObjectiveConfig:
             reversed_gap=reversed_gap,
             flight_weight=flight_weight,
             spec_dropout=fm.spec_dropout if fm else 0.0,
+            formula_weight=formula_weight,
+            swap_weight=fm.swap_weight if fm else 0.0,
+            swap_margin=fm.swap_margin if fm else 0.0,
         )
 
 
@@ -174,8 +182,10 @@ def flow_matching_step(
     s: ObjectiveConfig,
     generator: torch.Generator,
     device: torch.device,
+    swaps: dict[int, np.ndarray] | None = None,
 ):
-    """Conditional flow matching on sampled (traj, step[, formula[, label traj]]) rows."""
+    """Conditional flow matching on sampled (traj, step[, formula[, label traj]]) rows; with ``swap_weight``
+    (ours) also the formula-swap margin (:func:`swap_margin_loss`), φ̃ drawn from ``swaps``."""
     rows = samples[torch.randint(len(samples), (s.batch_size,), generator=generator).numpy()]
     formulas = [demos.formulas[int(f)] for f in rows[:, 2]] if rows.shape[1] > 2 else None
     labels = rows[:, 3] if rows.shape[1] > 3 else None
@@ -183,6 +193,8 @@ def flow_matching_step(
     batch = _batch(processor, demos, rows[:, 0], rows[:, 1], formulas, device, shift, labels, merge=s.shared_merge)
     if s.spec_dropout and policy.cfg.spec_input != "none":  # drawn only then: other runs keep their stream
         batch["spec_dropped"] = (torch.rand(len(rows), generator=generator) < s.spec_dropout).to(device)
+    if s.swap_weight:
+        return swap_margin_loss(policy, processor, demos, rows, batch, shift, s, generator, device, swaps or {})
     if s.noise_draws == 1:
         noise = _noise(tuple(batch["actions"].shape), generator).to(device)
         loss, logs = policy(batch, noise=noise, time=sample_time(len(rows), generator).to(device))
@@ -192,6 +204,39 @@ def flow_matching_step(
     per_sample = policy.flow_losses_drawn(batch, noise, sample_time(len(rows) * m, generator).to(device), m)
     loss = per_sample.mean()
     return loss, {"flow_matching_loss": float(loss.detach())}, len(rows)
+
+
+def swap_margin_loss(
+    policy: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    rows: np.ndarray,
+    batch: dict[str, Any],
+    shift: np.ndarray | None,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+    swaps: dict[int, np.ndarray],
+):
+    """Ours: L_FM(a | o, φ) + λ_swap · [m − (ℓ(a | o, φ̃) − ℓ(a | o, φ))]_+, φ̃ a formula of the chunk's group that its
+    rollout does not satisfy, under the same noise and time. In D⁺ the context o already decides the chunk a, so
+    flow matching alone fits D⁺ without reading φ; the margin asks that a be fitted worse under a formula its
+    rollout fails, which context and chunk, being the same on both sides, cannot supply: only φ can."""
+    noise = _noise(tuple(batch["actions"].shape), generator).to(device)
+    time = sample_time(len(rows), generator).to(device)
+    chunk_of = rows[:, 3] if rows.shape[1] > 3 else rows[:, 0]
+    other = swapped_formulas(np.stack([chunk_of, chunk_of, rows[:, 2]], axis=1), swaps, generator)
+    keep = torch.tensor([f is not None for f in other], device=device)
+    texts = [demos.formulas[int(f if f is not None else r)] for f, r in zip(other, rows[:, 2], strict=True)]
+    swapped = demos.observed(processor, rows[:, 0], rows[:, 1], texts, shift)
+    swapped = _on({k: v for k, v in swapped.items() if k.startswith("spec") or k.startswith("text")}, device)
+    (own,) = policy.flow_losses(batch, (batch["actions"],), noise, time)
+    (fails,) = policy.flow_losses(batch | swapped, (batch["actions"],), noise, time)
+    fm = own.mean()
+    margin = torch.relu(s.swap_margin - (fails - own))
+    term = margin[keep].mean() if bool(keep.any()) else fm * 0.0
+    logs = {"flow_matching_loss": float(fm.detach()), "swap_margin": float(term.detach())}
+    return fm + s.swap_weight * term, logs, 2 * len(rows)
 
 
 def smooth_step(
@@ -237,20 +282,19 @@ def trajectory_losses(
     return pos.view(pairs, windows).mean(dim=1), neg.view(pairs, windows).mean(dim=1)
 
 
-def pair_batch(
-    processor: Processor,
-    demos: Demonstrations,
-    pairs: np.ndarray,
-    s: ObjectiveConfig,
-    generator: torch.Generator,
-    device: torch.device,
-):
-    """Contexts ξ_{i,τ} = (o_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated.
+@dataclass(frozen=True)
+class PairRows:
+    """The windows of a draw of pairs: per window its context rollout and step, the pair's φ, p⁺ and p⁻."""
 
-    o is o⁺ in the pair's |W_i| windows and o⁻ in its ``reversed_windows`` (ours). Both chunks are offsets from the
-    context's own p_τ, so each is "fly to where that rollout flew". In o⁺ the context already favours a⁺ (it is
-    that rollout's own chunk), so Stage 2 can widen the margin without reading φ; in o⁻ the context favours a⁻,
-    and a pair (p⁻ ≻ p⁺ | ψ) of the same group asks the opposite there: only φ tells the two apart."""
+    contexts: np.ndarray
+    steps: np.ndarray
+    formulas: list[str]
+    pos: list[int]
+    neg: list[int]
+
+
+def pair_rows(demos: Demonstrations, pairs: np.ndarray, s: ObjectiveConfig, generator: torch.Generator) -> PairRows:
+    """Each pair's |W_i| windows in o⁺ and its ``reversed_windows`` (ours) in o⁻, in pair order."""
     contexts, steps, formulas, pos_traj, neg_traj = [], [], [], [], []
     for pos, neg, formula in pairs:
         pos, neg = int(pos), int(neg)
@@ -264,16 +308,91 @@ def pair_batch(
         for context, step in drawn:
             contexts.append(context), steps.append(step), pos_traj.append(pos), neg_traj.append(neg)
             formulas.append(demos.formulas[int(formula)])
-    contexts, steps = np.array(contexts), np.array(steps)
-    batch = demos.observed(processor, contexts, steps, formulas, None)
-    origin = origins(demos, contexts, steps)  # both chunks from the context's own p_τ
-    batch["actions"] = label_actions(processor, demos, pos_traj, steps, origin)
+    return PairRows(np.array(contexts), np.array(steps), formulas, pos_traj, neg_traj)
+
+
+def pair_batch(
+    processor: Processor,
+    demos: Demonstrations,
+    pairs: np.ndarray,
+    s: ObjectiveConfig,
+    generator: torch.Generator,
+    device: torch.device,
+    rows: PairRows | None = None,
+):
+    """Contexts ξ_{i,τ} = (o_{i,τ}, l_i, φ_i), chunks a⁺ and a⁻, and one (γ_i, ε_i) per pair, windows repeated
+    (the windows of ``rows`` where given, else drawn here by :func:`pair_rows`).
+
+    o is o⁺ in the pair's |W_i| windows and o⁻ in its ``reversed_windows`` (ours). Both chunks are offsets from the
+    context's own p_τ, so each is "fly to where that rollout flew". In o⁺ the context already favours a⁺ (it is
+    that rollout's own chunk), so Stage 2 can widen the margin without reading φ; in o⁻ the context favours a⁻,
+    and a pair (p⁻ ≻ p⁺ | ψ) of the same group asks the opposite there: only φ tells the two apart."""
+    rows = pair_rows(demos, pairs, s, generator) if rows is None else rows
+    batch = demos.observed(processor, rows.contexts, rows.steps, rows.formulas, None)
+    origin = origins(demos, rows.contexts, rows.steps)  # both chunks from the context's own p_τ
+    batch["actions"] = label_actions(processor, demos, rows.pos, rows.steps, origin)
     batch = _on(batch, device)
-    a_neg = label_actions(processor, demos, neg_traj, steps, origin).to(device)
+    a_neg = label_actions(processor, demos, rows.neg, rows.steps, origin).to(device)
     w = s.windows_per_pair
     eps = _noise((len(pairs), *batch["actions"].shape[1:]), generator).repeat_interleave(w, dim=0).to(device)
     gamma = sample_time(len(pairs), generator).repeat_interleave(w).to(device)
     return batch, batch["actions"], a_neg, eps, gamma
+
+
+def violated_formulas(pairs: np.ndarray) -> dict[int, np.ndarray]:
+    """Per rollout, the formulas it clearly violates (ρ ≤ −ε⁻): those under which it is some pair's p⁻."""
+    out: dict[int, set[int]] = {}
+    for _, neg, formula in pairs:
+        out.setdefault(int(neg), set()).add(int(formula))
+    return {t: np.array(sorted(f)) for t, f in out.items()}
+
+
+def swapped_formulas(
+    pairs: np.ndarray, violated: dict[int, np.ndarray], generator: torch.Generator
+) -> list[int | None]:
+    """Per pair, one formula its p⁺ violates (drawn uniformly), None where p⁺ violates none of P's formulas."""
+    out: list[int | None] = []
+    for pos, _, _ in pairs:
+        options = violated.get(int(pos))
+        if options is None:
+            out.append(None)
+            continue
+        out.append(int(options[int(torch.randint(len(options), (1,), generator=generator))]))
+    return out
+
+
+def formula_swap_loss(
+    policy: Policy,
+    reference: Policy,
+    processor: Processor,
+    demos: Demonstrations,
+    rows: PairRows,
+    swapped: list[int | None],
+    a_pos: torch.Tensor,
+    eps: torch.Tensor,
+    gamma: torch.Tensor,
+    cur_pos: torch.Tensor,
+    ref_pos: torch.Tensor,
+    s: ObjectiveConfig,
+    device: torch.device,
+) -> torch.Tensor:
+    """Ours: IPO on the same context and chunk under two formulas, (a⁺ | o, φ) ≻ (a⁺ | o, φ̃), φ̃ one that p⁺
+    violates. A pair (p⁺ ≻ p⁻ | φ) can be won by the context alone (o⁺ favours its own chunk a⁺); here context,
+    chunk, noise and time are shared, so only φ can make the margin, on every window rather than at the few steps
+    where φ alone decides the demonstrated chunk. Pairs whose p⁺ violates no formula of P are left out."""
+    w = s.windows_per_pair
+    keep = torch.tensor([f is not None for f in swapped], device=device)
+    if not bool(keep.any()):
+        return cur_pos.sum() * 0.0
+    other = [demos.formulas[f if f is not None else 0] for f in swapped for _ in range(w)]
+    batch = _on(demos.observed(processor, rows.contexts, rows.steps, other, None), device)
+    (cur_swap,) = policy.flow_losses(batch, (a_pos,), eps, gamma)
+    with torch.no_grad():
+        (ref_swap,) = reference.flow_losses(batch, (a_pos,), eps, gamma)
+    cur_swap, ref_swap = cur_swap.view(-1, w).mean(dim=1), ref_swap.view(-1, w).mean(dim=1)
+    gap = s.ipo_beta * ((ref_pos.detach() - cur_pos) - (ref_swap - cur_swap))
+    terms = huber(gap - s.ipo_margin, torch.zeros_like(gap), s.ipo_delta)
+    return terms[keep].mean()
 
 
 def ipo_step(
@@ -285,10 +404,13 @@ def ipo_step(
     s: ObjectiveConfig,
     generator: torch.Generator,
     device: torch.device,
+    violated: dict[int, np.ndarray] | None = None,
 ):
-    """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs."""
+    """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs; with
+    ``formula_weight`` (ours) also the formula-swap term, φ̃ drawn from ``violated`` (:func:`violated_formulas`)."""
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
-    batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device)
+    rows = pair_rows(demos, picked, s, generator)
+    batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device, rows)
     p, w = len(picked), s.windows_per_pair
     cur_pos, cur_neg = trajectory_losses(policy, batch, a_pos, a_neg, eps, gamma, p, w)
     with torch.no_grad():
@@ -297,10 +419,21 @@ def ipo_step(
         cur_pos, cur_neg, ref_pos, ref_neg, s.ipo_beta, s.ipo_margin, s.ipo_delta, s.anchor_weight
     )
     logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
+    samples = 2 * p * w
+    if s.formula_weight:
+        swapped = swapped_formulas(picked, violated or {}, generator)
+        swap = formula_swap_loss(
+            policy, reference, processor, demos, rows, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, device
+        )
+        loss, logs, samples = (
+            loss + s.formula_weight * swap,
+            logs | {"formula_swap": float(swap.detach())},
+            samples + p * w,
+        )
     if not s.flight_weight:
-        return loss, logs, 2 * p * w
+        return loss, logs, samples
     flight = flight_loss(policy, processor, demos, picked, s, generator, device)
-    return loss + s.flight_weight * flight, logs | {"flight_loss": float(flight.detach())}, 3 * p * w
+    return loss + s.flight_weight * flight, logs | {"flight_loss": float(flight.detach())}, samples + p * w
 
 
 def flight_loss(
@@ -370,9 +503,12 @@ def step_for(
     data: np.ndarray,
     s: ObjectiveConfig,
     device: torch.device,
+    swaps: dict[int, np.ndarray] | None = None,
 ) -> Callable:
     """The loop's step function of ``objective`` on ``data``: samples (traj, step[, formula]) or pairs for IPO."""
     if objective == "ipo":
-        return partial(ipo_step, policy, reference, processor, demos, data, s, device=device)
-    fn = smooth_step if objective == "smooth" else flow_matching_step
-    return partial(fn, policy, processor, demos, data, s, device=device)
+        violated = violated_formulas(data) if s.formula_weight else None
+        return partial(ipo_step, policy, reference, processor, demos, data, s, device=device, violated=violated)
+    if objective == "smooth":
+        return partial(smooth_step, policy, processor, demos, data, s, device=device)
+    return partial(flow_matching_step, policy, processor, demos, data, s, device=device, swaps=swaps)
