@@ -121,10 +121,10 @@ curate:                      # stage `curate`: formula-groups, D+, P, S_pre, eva
     pairs: 20000             # S_pre, balanced satisfied / violated, training formulas only
     validation_fraction: 0.1
     unseen_parameter_pairs: 2000   # evaluation-only pairs on Unseen Parameter formulas
-  entries:                   # 24 / 40 / 24 entries (issue 15); x 3 initial states since issue 31's budget (was 5);
-    seen: 24                 # a split's first entries do not change when its count is raised
-    unseen_parameter: 40
-    unseen_structure: 24
+  entries:                   # 24 / 40 / 40 entries (24 / 40 / 24 from issue 15 to issue 31's run of 6c364dd, whose 72 Unseen
+    seen: 24                 # Structure rollouts gave Logic-VLA - STL-SFT a paired half-width of 9.7 > 8); x 3 initial
+    unseen_parameter: 40     # states since issue 31's budget (was 5); a split's first entries do not change when its
+    unseen_structure: 40     # count is raised
     initial_states: 3        # closed-loop rollouts per entry (5 gave paired half-widths about 6 points; 3: about 8)
     max_sat_fraction: 0.9    # entries whose formula most demonstrations satisfy are trivial
 
