@@ -20,10 +20,10 @@ from lvla.tracking import Tracker
 from lvla.train.data import (
     bc_samples,
     fit_normalizer,
+    formula_swaps,
     read_d_plus,
     read_demonstrations,
     split_pairs,
-    unsatisfied_in_group,
 )
 from lvla.train.history import write_history
 from lvla.train.loop import LoopConfig, fingerprint, train_loop
@@ -108,7 +108,7 @@ def train(params: config.Params, tracker: Tracker, io: SimpleNamespace) -> str:
             if method.data == "demonstrations"
             else read_d_plus(io.data, demos, objective.shared_starts, objective.shared_weight, objective.shared_gap)
         )
-    swaps = unsatisfied_in_group(io.data) if objective.swap_weight else None
+    swaps = formula_swaps(method.objective, data, io.data) if objective.swaps_formulas else None
     step = step_for(method.objective, policy, reference, processor, demos, data, objective, device, swaps)
     loop = LoopConfig.from_params(optimisation(params.train.common, m), method.steps)
     resume = fingerprint(params.model_dump(mode="json"), init, loaded_sources(__file__))

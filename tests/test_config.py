@@ -86,6 +86,12 @@ def test_wrong_type_names_the_dotted_key(path):
         (("train", "methods", "stl_sft", "init"), None, "only the STL-blind base (data demonstrations"),
         (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim.beta: Input should be greater"),
         (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "optim.windows: Input should be a valid"),
+        (("train", "objectives", "flow_matching", "swap_weight"), 1.0, "base_scratch: swap_weight needs D⁺ (data: d_plus)"),
+        (
+            ("train", "methods", "stl_sft", "optim"),
+            {"swap_weight": 1.0, "noise_draws": 2},
+            "stl_sft: swap_weight scores one flow draw per context; set noise_draws to 1",
+        ),
     ],
 )
 def test_out_of_range_and_inconsistent_values(path, value, message):
@@ -95,6 +101,13 @@ def test_out_of_range_and_inconsistent_values(path, value, message):
     with pytest.raises(config.ParamsError) as err:
         config.validate(data)
     assert message in str(err.value)
+
+
+def test_a_formula_swap_term_needs_the_formula_in_the_policy():
+    data = _set(BASE, ("train", "methods", "stl_sft", "spec_input"), "none")
+    data = _set(data, ("train", "methods", "stl_sft", "optim"), {"swap_weight": 1.0})
+    with pytest.raises(config.ParamsError, match="stl_sft: swap_weight needs an STL-conditioned policy"):
+        config.validate(data)
 
 
 def test_thresholds_must_cover_the_vocabulary():

@@ -483,7 +483,29 @@ class TrainParams(ParamsSection):
                     first = err.errors()[0]
                     key = ".".join(map(str, first["loc"]))
                     raise ValueError(f"methods.{name}.optim.{key}: {first['msg']} (got {first['input']!r})") from None
+            _check_swap_terms(name, m, section.model_dump() | {k: v for k, v in m.optim.items()})
         return self
+
+
+def _check_swap_terms(name: str, m: MethodParams, settings: dict[str, Any]) -> None:
+    """The formula-swap terms (ours) score one observation under φ and under φ̃: they need φ in the policy, and the
+    flow-matching margin also D⁺'s formulas and a single flow draw per context (it scores one draw on each side)."""
+    weight = settings.get("swap_weight") or settings.get("formula_weight")
+    if not weight:
+        return
+    key = "swap_weight" if settings.get("swap_weight") else "formula_weight"
+    if key == "swap_weight" and m.data != "d_plus":
+        raise ValueError(
+            f"methods.{name}: swap_weight needs D⁺ (data: d_plus), whose rows carry φ, got {m.data}; "
+            "set it in the D⁺ methods' optim rather than in train.objectives.flow_matching"
+        )
+    if m.spec_input == "none":
+        raise ValueError(f"methods.{name}: {key} needs an STL-conditioned policy (spec_input graph or text), got none")
+    if key == "swap_weight" and settings["noise_draws"] != 1:
+        raise ValueError(
+            f"methods.{name}: swap_weight scores one flow draw per context; set noise_draws to 1 "
+            f"(train.objectives.flow_matching or this method's optim), got {settings['noise_draws']}"
+        )
 
 
 class MonitorParams(ParamsSection):

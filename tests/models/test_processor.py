@@ -1,13 +1,15 @@
 """The normaliser: chunks as standardised offsets from the current position, and back."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
 
 from lvla.models.checkpoint import load_policy, save_policy
 from lvla.models.policy import Policy
-from lvla.models.processor import Normalizer
-from tests.models.test_policy import SMALL
+from lvla.models.processor import Normalizer, Processor
+from tests.models.test_policy import F1, F2, NORM, SMALL, _batch, _fixed
 
 PER_K = Normalizer(((0.1, 0.0, 0.0), (0.2, 0.0, 0.0)), ((0.5, 0.5, 0.25), (1.0, 1.0, 0.5)), (0,) * 7, (1,) * 7)
 
@@ -59,3 +61,21 @@ def test_a_checkpoint_of_other_code_is_refused_naming_the_stage(tmp_path):
     save_checkpoint(state, path)
     with pytest.raises(CheckpointMismatch, match="written by other code.*dvc repro train@x"):
         load_policy(path, "train@x")
+
+
+@pytest.mark.parametrize("spec", ["graph", "text"])
+def test_the_prompt_laid_over_a_batch_scores_it_under_that_formula(spec):
+    # what a formula-swap term relies on: one observation's batch under φ2 with φ1's prompt entries is its batch
+    # under φ1, down to the loss, so the frames, states and scene need not be built twice
+    cfg = replace(SMALL, spec_input=spec)
+    torch.manual_seed(0)
+    policy, processor = Policy(cfg), Processor(cfg, NORM)
+    noise, time = _fixed(cfg)
+    under_f1, under_f2 = _batch(cfg, F1), _batch(cfg, F2)
+    swapped = under_f2 | processor.prompt(["fly to the top of the red shelf"] * 3, [F1] * 3)
+    assert set(processor.prompt(["x"], [F1])) <= set(under_f1)
+    (own,), (back,), (other,) = (
+        policy.flow_losses(b, (b["actions"],), noise, time) for b in (under_f1, swapped, under_f2)
+    )
+    torch.testing.assert_close(back, own, rtol=0, atol=0)
+    assert not torch.equal(other, own)

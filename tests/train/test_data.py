@@ -140,3 +140,18 @@ def test_unsatisfied_in_group_are_the_groups_formulas_a_rollout_has_no_d_plus_ro
     path = write_parquet(pa.table(rows), tmp_path / "demos.parquet", DEMOS_SCHEMA)
     out = unsatisfied_in_group(path)
     assert {t: f.tolist() for t, f in out.items()} == {0: [2], 1: [0]}  # rollout 2 fails no formula of its group
+
+
+def test_formula_swaps_are_the_violated_formulas_in_stage_2_and_the_groups_unsatisfied_ones_in_flow_matching(tmp_path):
+    import pyarrow as pa
+
+    from lvla.artifacts import write_parquet
+    from lvla.curate.tables import DEMOS_SCHEMA
+    from lvla.train.data import formula_swaps
+
+    rows = {"traj_id": [0, 0, 1], "formula_id": [0, 1, 1], "group_id": [7, 7, 7], "window_starts": [[0]] * 3}
+    path = write_parquet(pa.table(rows), tmp_path / "demos.parquet", DEMOS_SCHEMA)
+    pairs = np.array([[1, 0, 0], [0, 1, 1], [3, 2, 0], [3, 1, 1]])  # (p⁺, p⁻, φ): 0 fails φ0, 1 φ1, 2 φ0
+    as_lists = lambda out: {t: f.tolist() for t, f in out.items()}  # noqa: E731
+    assert as_lists(formula_swaps("ipo", pairs, path)) == {0: [0], 1: [1], 2: [0]}  # from P alone
+    assert as_lists(formula_swaps("flow_matching", np.zeros((0, 3)), path)) == {1: [0]}  # from D⁺'s groups

@@ -294,13 +294,17 @@ def test_the_flight_term_adds_flow_matching_on_the_satisfying_rollouts_to_stage_
 SWAP_PAIRS = np.array([[1, 0, 0], [0, 1, 1], [3, 2, 0], [3, 1, 1]])  # 0 violates φ0, 1 violates φ1, 2 violates φ0
 
 
-def test_violated_formulas_are_those_under_which_a_rollout_is_some_pairs_violator():
-    from lvla.train.objectives import swapped_formulas, violated_formulas
+def test_swapped_formulas_draw_one_of_each_rollouts_formulas():
+    from lvla.train.data import violated_formulas
+    from lvla.train.objectives import swapped_formulas
 
     violated = violated_formulas(SWAP_PAIRS)
-    assert {t: f.tolist() for t, f in violated.items()} == {0: [0], 1: [1], 2: [0]}
     # p⁺ 1 violates φ1, p⁺ 0 violates φ0, p⁺ 3 violates nothing in P
-    assert swapped_formulas(SWAP_PAIRS, violated, torch.Generator().manual_seed(0)) == [1, 0, None, None]
+    assert swapped_formulas(SWAP_PAIRS[:, 0], violated, torch.Generator().manual_seed(0)) == [1, 0, None, None]
+    drawn = {
+        swapped_formulas(np.array([5]), {5: np.array([2, 7])}, torch.Generator().manual_seed(i))[0] for i in range(20)
+    }
+    assert drawn == {2, 7}
 
 
 def _swap_terms(swapped, weight=1.0):
@@ -319,7 +323,7 @@ def _swap_terms(swapped, weight=1.0):
     with torch.no_grad():
         ref_pos, _ = trajectory_losses(reference, batch, a_pos, a_neg, eps, gamma, 4, 2)
     loss = formula_swap_loss(
-        policy, reference, processor, demos, rows, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, DEVICE
+        policy, reference, processor, demos, rows, batch, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, DEVICE
     )
     loss.backward()
     grads = [p.grad for p in policy.parameters() if p.grad is not None]
@@ -347,7 +351,7 @@ def test_without_a_violated_formula_the_swap_term_is_zero():
 
 
 def test_the_formula_swap_term_comes_on_top_of_stage_2():
-    from lvla.train.objectives import violated_formulas
+    from lvla.train.data import violated_formulas
 
     demos, cfg = demonstrations(), config()
     torch.manual_seed(0)

@@ -143,21 +143,26 @@ class Processor:
     ) -> dict:
         """Frames uint8 (B, R, R, 3) per camera, texts, formula texts (unused by the none variant), raw states
         (B, 7) = (x, y, z, ψ, vx, vy, vz) at episode steps (B,), and each sample's warehouse (its asset tokens)."""
-        text_formulas = formulas if self.cfg.spec_input == "text" else None
-        ids, mask = self.tokenizer.encode(instructions, self.cfg.text_tokens, text_formulas)
         features = state_features(states, steps, self.cfg.use_time)
         batch = {
             "ego": torch.as_tensor(np.asarray(ego)),
             "room": torch.as_tensor(np.asarray(room)),
-            "text_ids": ids,
-            "text_mask": mask,
             "state": self.normalizer.states(features),
         }
         if self.cfg.scene_input != "none":
             named = instructions if self.cfg.scene_input == "referenced" else None
             batch |= scene_batch([self.scene(w) for w in warehouses], np.asarray(states)[:, :3], named)
+        return batch | self.prompt(instructions, formulas)
+
+    def prompt(self, instructions: Sequence[str], formulas: Sequence[str] | None) -> dict:
+        """The batch entries that carry the instruction l and the formula φ (the text tokens, and φ's graph in the
+        graph variant): the only ones a formula changes, so a term that scores one observation under another φ
+        swaps these over the observation's batch instead of building it again (frames, states and scene alike)."""
+        text_formulas = formulas if self.cfg.spec_input == "text" else None
+        ids, mask = self.tokenizer.encode(instructions, self.cfg.text_tokens, text_formulas)
+        out = {"text_ids": ids, "text_mask": mask}
         if self.cfg.spec_input == "graph":
             if formulas is None:
                 raise ValueError("the graph variant needs the formulas")
-            batch["spec_graph"] = self.graphs(formulas)
-        return batch
+            out["spec_graph"] = self.graphs(formulas)
+        return out

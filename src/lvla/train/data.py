@@ -115,6 +115,11 @@ class Demonstrations:
         warehouses = [self.warehouses[int(t)] for t in traj_ids]
         return processor.observations(ego, room, instructions, formulas, states, np.asarray(steps), warehouses)
 
+    def prompt(self, processor: Processor, traj_ids: Sequence[int], formulas: Sequence[str]) -> dict:
+        """The instruction and formula entries of :meth:`observed`'s batch for ``traj_ids`` under ``formulas``
+        (:meth:`Processor.prompt`): laid over an observation's batch, they score it under other formulas."""
+        return processor.prompt([self.instructions[int(t)] for t in traj_ids], formulas)
+
 
 def load_frames(folder: Path, resolution: int) -> tuple[dict[tuple[int, int], int], np.ndarray, np.ndarray, np.ndarray]:
     """All render shards: ((traj, step) -> row, ego (F, R, R, 3), room, states (F, 7))."""
@@ -260,6 +265,22 @@ def read_d_plus(
         windows = [(*key, r["window_starts"]) for key, r in zip(keyed, rows, strict=True)]
         shared = np.concatenate([shared, shared_window_samples(windows, data, shared_gap, near)])
     return np.concatenate([own, np.tile(shared, (shared_weight, 1))])
+
+
+def formula_swaps(objective: str, data: np.ndarray, demos: Path) -> dict[int, np.ndarray]:
+    """Per rollout, the formulas φ̃ that the formula-swap terms (ours) score its chunks under: in Stage 2 (``ipo``,
+    ``data`` the training pairs) those under which it is some pair's p⁻ (:func:`violated_formulas`), in flow
+    matching those of its formula-groups it does not satisfy (:func:`unsatisfied_in_group`, from the ``demos``
+    table). One place builds both, so the two terms draw φ̃ from tables of one meaning: what the rollout fails."""
+    return violated_formulas(data) if objective == "ipo" else unsatisfied_in_group(demos)
+
+
+def violated_formulas(pairs: np.ndarray) -> dict[int, np.ndarray]:
+    """Per rollout, the formulas it clearly violates (ρ ≤ −ε⁻): those under which it is some pair's p⁻."""
+    out: dict[int, set[int]] = {}
+    for _, neg, formula in pairs:
+        out.setdefault(int(neg), set()).add(int(formula))
+    return {t: np.array(sorted(f)) for t, f in out.items()}
 
 
 def unsatisfied_in_group(demos: Path) -> dict[int, np.ndarray]:

@@ -54,6 +54,11 @@ class ObjectiveConfig:
     swap_margin: float = 0.0  # ours: the margin m of that term, in flow-matching loss units
 
     @property
+    def swaps_formulas(self) -> bool:
+        """Whether a formula-swap term (ours) is on: the Stage-2 one or the flow-matching margin."""
+        return bool(self.formula_weight or self.swap_weight)
+
+    @property
     def windows_per_pair(self) -> int:
         """|W_i| in o⁺ plus the reversed windows in o⁻ (IPO)."""
         return (self.windows or 0) + self.reversed_windows
@@ -224,12 +229,11 @@ def swap_margin_loss(
     rollout fails, which context and chunk, being the same on both sides, cannot supply: only φ can."""
     noise = _noise(tuple(batch["actions"].shape), generator).to(device)
     time = sample_time(len(rows), generator).to(device)
-    chunk_of = rows[:, 3] if rows.shape[1] > 3 else rows[:, 0]
-    other = swapped_formulas(np.stack([chunk_of, chunk_of, rows[:, 2]], axis=1), swaps, generator)
+    chunk_of = rows[:, 3] if rows.shape[1] > 3 else rows[:, 0]  # the rollout whose chunk labels the row
+    other = swapped_formulas(chunk_of, swaps, generator)
     keep = torch.tensor([f is not None for f in other], device=device)
     texts = [demos.formulas[int(f if f is not None else r)] for f, r in zip(other, rows[:, 2], strict=True)]
-    swapped = demos.observed(processor, rows[:, 0], rows[:, 1], texts, shift)
-    swapped = _on({k: v for k, v in swapped.items() if k.startswith("spec") or k.startswith("text")}, device)
+    swapped = _on(demos.prompt(processor, rows[:, 0], texts), device)
     (own,) = policy.flow_losses(batch, (batch["actions"],), noise, time)
     (fails,) = policy.flow_losses(batch | swapped, (batch["actions"],), noise, time)
     fm = own.mean()
@@ -339,21 +343,14 @@ def pair_batch(
     return batch, batch["actions"], a_neg, eps, gamma
 
 
-def violated_formulas(pairs: np.ndarray) -> dict[int, np.ndarray]:
-    """Per rollout, the formulas it clearly violates (ρ ≤ −ε⁻): those under which it is some pair's p⁻."""
-    out: dict[int, set[int]] = {}
-    for _, neg, formula in pairs:
-        out.setdefault(int(neg), set()).add(int(formula))
-    return {t: np.array(sorted(f)) for t, f in out.items()}
-
-
 def swapped_formulas(
-    pairs: np.ndarray, violated: dict[int, np.ndarray], generator: torch.Generator
+    rollouts: np.ndarray, swaps: dict[int, np.ndarray], generator: torch.Generator
 ) -> list[int | None]:
-    """Per pair, one formula its p⁺ violates (drawn uniformly), None where p⁺ violates none of P's formulas."""
+    """Per rollout id, one formula φ̃ of ``swaps`` (:func:`lvla.train.data.formula_swaps`) drawn uniformly, None
+    where the rollout has none."""
     out: list[int | None] = []
-    for pos, _, _ in pairs:
-        options = violated.get(int(pos))
+    for rollout in rollouts:
+        options = swaps.get(int(rollout))
         if options is None:
             out.append(None)
             continue
@@ -367,6 +364,7 @@ def formula_swap_loss(
     processor: Processor,
     demos: Demonstrations,
     rows: PairRows,
+    batch: dict[str, Any],
     swapped: list[int | None],
     a_pos: torch.Tensor,
     eps: torch.Tensor,
@@ -379,13 +377,14 @@ def formula_swap_loss(
     """Ours: IPO on the same context and chunk under two formulas, (a⁺ | o, φ) ≻ (a⁺ | o, φ̃), φ̃ one that p⁺
     violates. A pair (p⁺ ≻ p⁻ | φ) can be won by the context alone (o⁺ favours its own chunk a⁺); here context,
     chunk, noise and time are shared, so only φ can make the margin, on every window rather than at the few steps
-    where φ alone decides the demonstrated chunk. Pairs whose p⁺ violates no formula of P are left out."""
+    where φ alone decides the demonstrated chunk. Pairs whose p⁺ violates no formula of P are left out. ``batch``
+    is the pairs' own (:func:`pair_batch`); only its formula entries are swapped."""
     w = s.windows_per_pair
     keep = torch.tensor([f is not None for f in swapped], device=device)
     if not bool(keep.any()):
         return cur_pos.sum() * 0.0
     other = [demos.formulas[f if f is not None else 0] for f in swapped for _ in range(w)]
-    batch = _on(demos.observed(processor, rows.contexts, rows.steps, other, None), device)
+    batch = batch | _on(demos.prompt(processor, rows.contexts, other), device)
     (cur_swap,) = policy.flow_losses(batch, (a_pos,), eps, gamma)
     with torch.no_grad():
         (ref_swap,) = reference.flow_losses(batch, (a_pos,), eps, gamma)
@@ -404,10 +403,11 @@ def ipo_step(
     s: ObjectiveConfig,
     generator: torch.Generator,
     device: torch.device,
-    violated: dict[int, np.ndarray] | None = None,
+    swaps: dict[int, np.ndarray] | None = None,
 ):
     """Trajectory-level IPO with the preferred-rollout anchor on ``pairs_per_step`` sampled pairs; with
-    ``formula_weight`` (ours) also the formula-swap term, φ̃ drawn from ``violated`` (:func:`violated_formulas`)."""
+    ``formula_weight`` (ours) also the formula-swap term, φ̃ drawn from ``swaps``
+    (:func:`lvla.train.data.formula_swaps`)."""
     picked = pairs[torch.randint(len(pairs), (s.pairs_per_step,), generator=generator).numpy()]
     rows = pair_rows(demos, picked, s, generator)
     batch, a_pos, a_neg, eps, gamma = pair_batch(processor, demos, picked, s, generator, device, rows)
@@ -421,9 +421,9 @@ def ipo_step(
     logs = {k: float(v.detach()) for k, v in terms.items()} | {"flow_matching_loss": float(cur_pos.mean().detach())}
     samples = 2 * p * w
     if s.formula_weight:
-        swapped = swapped_formulas(picked, violated or {}, generator)
+        swapped = swapped_formulas(picked[:, 0], swaps or {}, generator)  # one φ̃ per pair, from its p⁺
         swap = formula_swap_loss(
-            policy, reference, processor, demos, rows, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, device
+            policy, reference, processor, demos, rows, batch, swapped, a_pos, eps, gamma, cur_pos, ref_pos, s, device
         )
         loss, logs, samples = (
             loss + s.formula_weight * swap,
@@ -505,10 +505,10 @@ def step_for(
     device: torch.device,
     swaps: dict[int, np.ndarray] | None = None,
 ) -> Callable:
-    """The loop's step function of ``objective`` on ``data``: samples (traj, step[, formula]) or pairs for IPO."""
+    """The loop's step function of ``objective`` on ``data``: samples (traj, step[, formula]) or pairs for IPO;
+    ``swaps`` the formulas φ̃ of the formula-swap terms (ours), where ``s`` has one on."""
     if objective == "ipo":
-        violated = violated_formulas(data) if s.formula_weight else None
-        return partial(ipo_step, policy, reference, processor, demos, data, s, device=device, violated=violated)
+        return partial(ipo_step, policy, reference, processor, demos, data, s, device=device, swaps=swaps)
     if objective == "smooth":
         return partial(smooth_step, policy, processor, demos, data, s, device=device)
     return partial(flow_matching_step, policy, processor, demos, data, s, device=device, swaps=swaps)
