@@ -86,7 +86,11 @@ def test_wrong_type_names_the_dotted_key(path):
         (("train", "methods", "stl_sft", "init"), None, "only the STL-blind base (data demonstrations"),
         (("train", "methods", "logic_vla", "optim"), {"beta": -1.0}, "logic_vla.optim.beta: Input should be greater"),
         (("train", "methods", "logic_vla", "optim"), {"windows": 4.0}, "optim.windows: Input should be a valid"),
-        (("train", "objectives", "flow_matching", "swap_weight"), 1.0, "base_scratch: swap_weight needs D⁺ (data: d_plus)"),
+        (
+            ("train", "objectives", "flow_matching", "swap_weight"),
+            1.0,
+            "base_scratch: swap_weight needs D⁺ (data: d_plus)",
+        ),
         (
             ("train", "methods", "stl_sft", "optim"),
             {"swap_weight": 1.0, "noise_draws": 2},

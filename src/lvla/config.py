@@ -483,17 +483,16 @@ class TrainParams(ParamsSection):
                     first = err.errors()[0]
                     key = ".".join(map(str, first["loc"]))
                     raise ValueError(f"methods.{name}.optim.{key}: {first['msg']} (got {first['input']!r})") from None
-            _check_swap_terms(name, m, section.model_dump() | {k: v for k, v in m.optim.items()})
+            _check_swap_terms(name, m, section.model_dump() | dict(m.optim))
         return self
 
 
 def _check_swap_terms(name: str, m: MethodParams, settings: dict[str, Any]) -> None:
     """The formula-swap terms (ours) score one observation under φ and under φ̃: they need φ in the policy, and the
     flow-matching margin also D⁺'s formulas and a single flow draw per context (it scores one draw on each side)."""
-    weight = settings.get("swap_weight") or settings.get("formula_weight")
-    if not weight:
+    key = next((k for k in ("swap_weight", "formula_weight") if settings.get(k)), None)
+    if key is None:
         return
-    key = "swap_weight" if settings.get("swap_weight") else "formula_weight"
     if key == "swap_weight" and m.data != "d_plus":
         raise ValueError(
             f"methods.{name}: swap_weight needs D⁺ (data: d_plus), whose rows carry φ, got {m.data}; "

@@ -12,7 +12,7 @@ import sys
 
 import torch
 
-from lvla.models.checkpoint import load_policy, save_policy
+from lvla.models.checkpoint import load_policy, save_weights
 
 sft_path, logic_path, out, mode, scale, seed = sys.argv[1:7]
 sft, normalizer, raw = load_policy(sft_path, "train")
@@ -36,7 +36,6 @@ for name, theta in logic.state_dict().items():
         raise SystemExit(f"MODE: ipo, gauss or permute, got {mode!r}")
     state[name] = base + float(scale) * r
     moved[name] = float((float(scale) * r).norm() / base.norm().clamp_min(1e-12))
-sft.load_state_dict(state)
-save_policy(out, sft, normalizer, extra=extra)
+save_weights(out, state, sft.cfg, normalizer, extra)
 top = sorted(moved.items(), key=lambda kv: -kv[1])[:5]
 print(mode, scale, seed, "largest relative moves:", ", ".join(f"{k} {v:.4f}" for k, v in top))
